@@ -1,10 +1,10 @@
-//! Cost of the model's hot path: one derivative evaluation, one RK4 step, and a 60 s RK4 run
-//! at 100 Hz (recorded at the default 20 Hz) from FDC's cr4520 trim. Targets (issue 2):
-//! derivative <= 300 ns, 60 s run <= 5 ms.
+//! Cost of the model's hot path: one derivative evaluation and one RK4 step from FDC's cr4520
+//! trim. Targets (issue 2): derivative <= 300 ns; the 60 s RK4 run at 100 Hz (target <= 5 ms)
+//! is `rk4_60s_100hz_run/calm_zero_wind` of the turbulence bench, beside its turbulent runs.
 
-use beaver_model::fixtures::{cr4520, rk4_100hz};
+use beaver_model::fixtures::cr4520;
 use beaver_model::integrate::rk4_step;
-use beaver_model::{Aircraft, InputSchedule, State, WindInput, simulate};
+use beaver_model::{Aircraft, State, WindInput};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -22,20 +22,6 @@ fn benches(c: &mut Criterion) {
     let mut f = |_t: f64, s: &State| beaver.derivatives(s, &u, &wind);
     c.bench_function("rk4_step", |b| {
         b.iter(|| rk4_step(&mut f, 0.0, black_box(&x), 0.01).unwrap())
-    });
-    let settings = rk4_100hz(60.0, 0.05);
-    let schedule = InputSchedule::held(u);
-    c.bench_function("rk4_60s_100hz_run", |b| {
-        b.iter(|| {
-            simulate(
-                &beaver,
-                black_box(&x),
-                &schedule,
-                &mut |_, _| WindInput::zeros(),
-                &settings,
-            )
-            .unwrap()
-        })
     });
 }
 

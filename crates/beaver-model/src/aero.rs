@@ -101,14 +101,11 @@ pub struct FdcPolynomialModel {
 impl FdcPolynomialModel {
     /// The model with the coefficients of validated aircraft data.
     pub fn new(data: &AircraftData) -> Self {
-        let a = &data.aerodynamics;
+        let a = data.aerodynamics.coefficients.rows();
         let p = &data.propulsion;
-        let aero = SMatrix::<f64, 6, AERO_REGRESSORS>::from_fn(|i, j| {
-            [&a.cx, &a.cy, &a.cz, &a.cl, &a.cm, &a.cn][i][j]
-        });
-        let prop = SMatrix::<f64, 6, PROP_REGRESSORS>::from_fn(|i, j| {
-            [&p.cx, &p.cy, &p.cz, &p.cl, &p.cm, &p.cn][i][j]
-        });
+        let e = p.coefficients.rows();
+        let aero = SMatrix::<f64, 6, AERO_REGRESSORS>::from_fn(|i, j| a[i].1[j]);
+        let prop = SMatrix::<f64, 6, PROP_REGRESSORS>::from_fn(|i, j| e[i].1[j]);
         FdcPolynomialModel {
             geometry: data.geometry,
             aero,

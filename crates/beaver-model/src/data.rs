@@ -124,55 +124,101 @@ pub enum AeroModelKind {
 pub struct AeroCoefficients {
     /// Model structure.
     pub model: AeroModelKind,
-    /// Lowest true airspeed of the model's validity range [m/s].
-    pub valid_airspeed_min_mps: f64,
-    /// Highest true airspeed of the model's validity range [m/s].
-    pub valid_airspeed_max_mps: f64,
-    /// Lowest angle of attack of the model's validity range [deg].
-    pub valid_alpha_min_deg: f64,
-    /// Highest angle of attack of the model's validity range [deg].
-    pub valid_alpha_max_deg: f64,
-    /// Lowest sideslip angle of the model's validity range [deg].
-    pub valid_beta_min_deg: f64,
-    /// Highest sideslip angle of the model's validity range [deg].
-    pub valid_beta_max_deg: f64,
-    /// Regressor names; must equal [`AERO_REGRESSOR_NAMES`].
+    /// Where the flight-test-derived model holds (`[aerodynamics.validity]`).
+    pub validity: ValidityRanges,
+    /// The 6x19 matrix AM over [`AERO_REGRESSOR_NAMES`] (`[aerodynamics.coefficients]`).
+    pub coefficients: CoefficientRows,
+}
+
+/// The ranges of true airspeed, angle of attack and sideslip inside which the aerodynamic
+/// model is valid, each `[lowest, highest]`; a flight that leaves them stops with an error.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidityRanges {
+    /// True airspeed [m/s].
+    pub airspeed_mps: [f64; 2],
+    /// Angle of attack [deg].
+    pub alpha_deg: [f64; 2],
+    /// Sideslip angle [deg].
+    pub beta_deg: [f64; 2],
+}
+
+/// A coefficient matrix stored by rows: the regressor names, then one row per coefficient,
+/// `C = row . r` over the regressors r. The rows are the body-axis force coefficients `cx`,
+/// `cy`, `cz` and the moment coefficients `cl`, `cm`, `cn` (rolling, pitching, yawing), each
+/// with one entry per regressor. The aerodynamic (AM) and propulsive (EM) matrices share it.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct CoefficientRows {
+    /// Regressor names; must equal the model's ([`AERO_REGRESSOR_NAMES`] or
+    /// [`PROP_REGRESSOR_NAMES`]).
     pub regressors: Vec<String>,
-    /// CX row.
     pub cx: Vec<f64>,
-    /// CY row.
     pub cy: Vec<f64>,
-    /// CZ row.
     pub cz: Vec<f64>,
-    /// Cl row.
     pub cl: Vec<f64>,
-    /// Cm row.
     pub cm: Vec<f64>,
-    /// Cn row.
     pub cn: Vec<f64>,
+}
+
+impl CoefficientRows {
+    /// The rows with their keys, in the order CX, CY, CZ, Cl, Cm, Cn.
+    pub fn rows(&self) -> [(&'static str, &[f64]); 6] {
+        [
+            ("cx", &self.cx),
+            ("cy", &self.cy),
+            ("cz", &self.cz),
+            ("cl", &self.cl),
+            ("cm", &self.cm),
+            ("cn", &self.cn),
+        ]
+    }
+
+    /// Checks the names against the model's and that every row is complete and finite;
+    /// `table` is the dotted key of the table for the messages.
+    fn check(
+        &self,
+        table: &str,
+        names: &[&str],
+        bad: &impl Fn(&str, String) -> ModelError,
+    ) -> Result<(), ModelError> {
+        let names_match = self.regressors.len() == names.len()
+            && self.regressors.iter().zip(names).all(|(a, b)| a == b);
+        if !names_match {
+            return Err(bad(
+                &format!("{table}.regressors"),
+                format!("must be exactly {names:?}"),
+            ));
+        }
+        for (key, row) in self.rows() {
+            let field = format!("{table}.{key}");
+            if row.len() != names.len() {
+                let n = names.len();
+                let message = format!(
+                    "has {} entries, expected {n} (one per regressor)",
+                    row.len()
+                );
+                return Err(bad(&field, message));
+            }
+            if let Some(v) = row.iter().find(|v| !v.is_finite()) {
+                return Err(bad(&field, format!("holds a non-finite value {v}")));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl AeroCoefficients {
     /// The model's validity ranges in the model's units: (state index, lowest, highest) for
     /// airspeed [m/s], alpha and beta [rad].
     pub fn validity_ranges(&self) -> [(usize, f64, f64); 3] {
+        let v = &self.validity;
         let r = f64::to_radians;
         [
-            (
-                crate::idx::AIRSPEED,
-                self.valid_airspeed_min_mps,
-                self.valid_airspeed_max_mps,
-            ),
-            (
-                crate::idx::ALPHA,
-                r(self.valid_alpha_min_deg),
-                r(self.valid_alpha_max_deg),
-            ),
-            (
-                crate::idx::BETA,
-                r(self.valid_beta_min_deg),
-                r(self.valid_beta_max_deg),
-            ),
+            (crate::idx::AIRSPEED, v.airspeed_mps[0], v.airspeed_mps[1]),
+            (crate::idx::ALPHA, r(v.alpha_deg[0]), r(v.alpha_deg[1])),
+            (crate::idx::BETA, r(v.beta_deg[0]), r(v.beta_deg[1])),
         ]
     }
 }
@@ -201,20 +247,8 @@ pub struct Propulsion {
     pub dpt0: f64,
     /// Factor of P/(rho V^3/2) in dpt, with P in kW.
     pub dpt_k: f64,
-    /// Regressor names; must equal [`PROP_REGRESSOR_NAMES`].
-    pub regressors: Vec<String>,
-    /// CX row.
-    pub cx: Vec<f64>,
-    /// CY row.
-    pub cy: Vec<f64>,
-    /// CZ row.
-    pub cz: Vec<f64>,
-    /// Cl row.
-    pub cl: Vec<f64>,
-    /// Cm row.
-    pub cm: Vec<f64>,
-    /// Cn row.
-    pub cn: Vec<f64>,
+    /// The 6x4 matrix EM over [`PROP_REGRESSOR_NAMES`] (`[propulsion.coefficients]`).
+    pub coefficients: CoefficientRows,
 }
 
 /// Control-surface and engine limits, in the file's units (deg, rpm, inHg).
@@ -311,36 +345,20 @@ impl AircraftData {
             ));
         }
         let a = &self.aerodynamics;
-        check_names(
-            "aerodynamics.regressors",
-            &a.regressors,
-            &AERO_REGRESSOR_NAMES,
-            &bad,
-        )?;
-        for (name, row) in [
-            ("cx", &a.cx),
-            ("cy", &a.cy),
-            ("cz", &a.cz),
-            ("cl", &a.cl),
-            ("cm", &a.cm),
-            ("cn", &a.cn),
-        ] {
-            check_row(&format!("aerodynamics.{name}"), row, AERO_REGRESSORS, &bad)?;
-        }
-        if !(a.valid_airspeed_min_mps > 0.0 && a.valid_airspeed_max_mps > a.valid_airspeed_min_mps)
-        {
+        a.coefficients
+            .check("aerodynamics.coefficients", &AERO_REGRESSOR_NAMES, &bad)?;
+        let v = &a.validity;
+        let [lo, hi] = v.airspeed_mps;
+        if !(lo > 0.0 && hi > lo && hi.is_finite()) {
             return Err(bad(
-                "aerodynamics.valid_airspeed_max_mps",
-                "the validity range must satisfy 0 < min < max".into(),
+                "aerodynamics.validity.airspeed_mps",
+                format!("the validity range must satisfy 0 < min < max, got {lo} .. {hi}"),
             ));
         }
-        for (name, lo, hi) in [
-            ("alpha", a.valid_alpha_min_deg, a.valid_alpha_max_deg),
-            ("beta", a.valid_beta_min_deg, a.valid_beta_max_deg),
-        ] {
+        for (name, [lo, hi]) in [("alpha", v.alpha_deg), ("beta", v.beta_deg)] {
             if !(lo.is_finite() && hi.is_finite() && -90.0 < lo && lo < hi && hi < 90.0) {
                 return Err(bad(
-                    &format!("aerodynamics.valid_{name}_max_deg"),
+                    &format!("aerodynamics.validity.{name}_deg"),
                     format!(
                         "the validity range must satisfy -90 < min < max < 90, got {lo} .. {hi}"
                     ),
@@ -348,22 +366,8 @@ impl AircraftData {
             }
         }
         let p = &self.propulsion;
-        check_names(
-            "propulsion.regressors",
-            &p.regressors,
-            &PROP_REGRESSOR_NAMES,
-            &bad,
-        )?;
-        for (name, row) in [
-            ("cx", &p.cx),
-            ("cy", &p.cy),
-            ("cz", &p.cz),
-            ("cl", &p.cl),
-            ("cm", &p.cm),
-            ("cn", &p.cn),
-        ] {
-            check_row(&format!("propulsion.{name}"), row, PROP_REGRESSORS, &bad)?;
-        }
+        p.coefficients
+            .check("propulsion.coefficients", &PROP_REGRESSOR_NAMES, &bad)?;
         positive("propulsion.rho_ref_kgpm3", p.rho_ref_kgpm3)?;
         positive("propulsion.kw_per_hp", p.kw_per_hp)?;
         let l = &self.limits;
@@ -392,37 +396,4 @@ impl AircraftData {
         }
         Ok(())
     }
-}
-
-fn check_names(
-    field: &str,
-    names: &[String],
-    expected: &[&str],
-    bad: &impl Fn(&str, String) -> ModelError,
-) -> Result<(), ModelError> {
-    if names.len() != expected.len() || names.iter().zip(expected).any(|(a, b)| a != b) {
-        return Err(bad(field, format!("must be exactly {expected:?}")));
-    }
-    Ok(())
-}
-
-fn check_row(
-    field: &str,
-    row: &[f64],
-    len: usize,
-    bad: &impl Fn(&str, String) -> ModelError,
-) -> Result<(), ModelError> {
-    if row.len() != len {
-        return Err(bad(
-            field,
-            format!(
-                "has {} entries, expected {len} (one per regressor)",
-                row.len()
-            ),
-        ));
-    }
-    if let Some(v) = row.iter().find(|v| !v.is_finite()) {
-        return Err(bad(field, format!("holds a non-finite value {v}")));
-    }
-    Ok(())
 }

@@ -46,38 +46,44 @@ pub struct StepStats {
     pub evaluations: usize,
 }
 
-// Dormand-Prince 5(4) tableau.
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const B1: f64 = 35.0 / 384.0;
-const B3: f64 = 500.0 / 1113.0;
-const B4: f64 = 125.0 / 192.0;
-const B5: f64 = -2187.0 / 6784.0;
-const B6: f64 = 11.0 / 84.0;
-// Error coefficients: 5th-order minus 4th-order weights.
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
+// The Dormand-Prince 5(4) tableau (Dormand & Prince 1980; Hairer, Norsett & Wanner,
+// "Solving ODEs I", table II.5.2): the nodes c2..c5, the rows a_i of stages 2..6, the
+// 5th-order weights b (b2 = 0, b7 = 0: first same as last) and the error weights e = b - b*
+// (5th- minus 4th-order).
+const C: [f64; 4] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0];
+const A2: [f64; 1] = [1.0 / 5.0];
+const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
+const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
+const A5: [f64; 4] = [
+    19372.0 / 6561.0,
+    -25360.0 / 2187.0,
+    64448.0 / 6561.0,
+    -212.0 / 729.0,
+];
+const A6: [f64; 5] = [
+    9017.0 / 3168.0,
+    -355.0 / 33.0,
+    46732.0 / 5247.0,
+    49.0 / 176.0,
+    -5103.0 / 18656.0,
+];
+/// b1, b3, b4, b5, b6.
+const B: [f64; 5] = [
+    35.0 / 384.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+];
+/// e1, e3, e4, e5, e6, e7.
+const E: [f64; 6] = [
+    71.0 / 57600.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
 
 /// Integrates from `t0` to exactly `t1` with Dormand-Prince 5(4), starting with step `h` and
 /// returning the state at `t1` and the step size to try next.
@@ -100,24 +106,24 @@ where
     while t < t1 {
         let last = t + h >= t1 - 1e-12 * t1.abs().max(1.0);
         let step = if last { t1 - t } else { h };
-        let k2 = f(t + C2 * step, &(x + k1 * (A21 * step)))?;
-        let k3 = f(t + C3 * step, &(x + (k1 * A31 + k2 * A32) * step))?;
+        let k2 = f(t + C[0] * step, &(x + k1 * (A2[0] * step)))?;
+        let k3 = f(t + C[1] * step, &(x + (k1 * A3[0] + k2 * A3[1]) * step))?;
         let k4 = f(
-            t + C4 * step,
-            &(x + (k1 * A41 + k2 * A42 + k3 * A43) * step),
+            t + C[2] * step,
+            &(x + (k1 * A4[0] + k2 * A4[1] + k3 * A4[2]) * step),
         )?;
         let k5 = f(
-            t + C5 * step,
-            &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * step),
+            t + C[3] * step,
+            &(x + (k1 * A5[0] + k2 * A5[1] + k3 * A5[2] + k4 * A5[3]) * step),
         )?;
         let k6 = f(
             t + step,
-            &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * step),
+            &(x + (k1 * A6[0] + k2 * A6[1] + k3 * A6[2] + k4 * A6[3] + k5 * A6[4]) * step),
         )?;
-        let x_new = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * step;
+        let x_new = x + (k1 * B[0] + k3 * B[1] + k4 * B[2] + k5 * B[3] + k6 * B[4]) * step;
         let k7 = f(t + step, &x_new)?;
         stats.evaluations += 6;
-        let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * step;
+        let err = (k1 * E[0] + k3 * E[1] + k4 * E[2] + k5 * E[3] + k6 * E[4] + k7 * E[5]) * step;
         let mut ratio: f64 = 0.0;
         for i in 0..N {
             let scale = tol.absolute + tol.relative * x[i].abs().max(x_new[i].abs());

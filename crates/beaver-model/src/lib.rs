@@ -46,8 +46,8 @@ mod wind;
 pub use aero::{AeroInputs, FdcPolynomialModel, ForceMomentModel, ForcesAndMoments, Wrench};
 pub use atmosphere_turbulence::AtmosphereModel;
 pub use data::{
-    AERO_REGRESSOR_NAMES, AeroCoefficients, AeroModelKind, AircraftData, Geometry, Limits,
-    MassProperties, PROP_REGRESSOR_NAMES, Propulsion,
+    AERO_REGRESSOR_NAMES, AeroCoefficients, AeroModelKind, AircraftData, CoefficientRows, Geometry,
+    Limits, MassProperties, PROP_REGRESSOR_NAMES, Propulsion, ValidityRanges,
 };
 pub use eom::{Aircraft, Evaluation, earth_from_body};
 pub use error::ModelError;

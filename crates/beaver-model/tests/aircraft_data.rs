@@ -15,21 +15,22 @@ fn embedded_data_is_the_fdc_beaver() {
     assert_eq!(d.mass.mass_kg, 2288.231);
     assert_eq!(d.geometry.span_m, 14.63);
     assert_eq!(
-        d.aerodynamics.cy[18], -0.16,
+        d.aerodynamics.coefficients.cy[18], -0.16,
         "the beta-dot coefficient CYbdot"
     );
+}
+
+/// `test.toml:N:`, the prefix of an error at the line of BEAVER that starts with `key`.
+fn at_line_of(key: &str) -> String {
+    let line = BEAVER.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+    format!("test.toml:{line}:")
 }
 
 #[test]
 fn malformed_toml_names_file_line_and_key() {
     let e = parse(&BEAVER.replace("mass_kg = 2288.231", "mass_kg = \"heavy\"")).unwrap_err();
     let msg = e.to_string();
-    let line = BEAVER
-        .lines()
-        .position(|l| l.starts_with("mass_kg"))
-        .unwrap()
-        + 1;
-    assert!(msg.starts_with(&format!("test.toml:{line}:")), "{msg}");
+    assert!(msg.starts_with(&at_line_of("mass_kg")), "{msg}");
     assert!(msg.contains("invalid type"), "{msg}");
     let e = parse(&BEAVER.replace("span_m = 14.63", "spam_m = 14.63"))
         .unwrap_err()
@@ -39,6 +40,12 @@ fn malformed_toml_names_file_line_and_key() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("missing field `iy_kgm2`"), "{e}");
+    // A validity range is a [lowest, highest] pair: one number is refused at its line.
+    let e = parse(&BEAVER.replace("airspeed_mps = [35.0, 55.0]", "airspeed_mps = [35.0]"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with(&at_line_of("airspeed_mps")), "{e}");
+    assert!(e.contains("expected an array of length 2"), "{e}");
 }
 
 #[test]
@@ -51,6 +58,21 @@ fn unphysical_values_name_the_field() {
             "geometry.wing_area_m2",
         ),
         ("jxz_kgm2 = 117.64", "jxz_kgm2 = 9000.0", "mass"),
+        (
+            "airspeed_mps = [35.0, 55.0]",
+            "airspeed_mps = [55.0, 35.0]",
+            "aerodynamics.validity.airspeed_mps",
+        ),
+        (
+            "beta_deg = [-20.0, 20.0]",
+            "beta_deg = [-20.0, 95.0]",
+            "aerodynamics.validity.beta_deg",
+        ),
+        (
+            "regressors = [\"dpt\", \"dpt^3\"",
+            "regressors = [\"dpt\", \"dpt^2\"",
+            "propulsion.coefficients.regressors",
+        ),
         (
             "manifold_pressure_max_inhg = 36.5",
             "manifold_pressure_max_inhg = 1.0",
@@ -70,7 +92,7 @@ fn unphysical_values_name_the_field() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("`aerodynamics.cn`: has 18 entries, expected 19"),
+        e.contains("`aerodynamics.coefficients.cn`: has 18 entries, expected 19"),
         "{e}"
     );
 }

@@ -74,18 +74,11 @@ fn inertia_coupling_matches_fdc_gm2() {
 #[test]
 fn coefficient_tables_equal_fdc_matrices() {
     let data = AircraftData::beaver_fdc();
-    let a = &data.aerodynamics;
-    let p = &data.propulsion;
-    for (file, rows) in [
-        (
-            "fdc13_aircraft_dat_AM.csv",
-            [&a.cx, &a.cy, &a.cz, &a.cl, &a.cm, &a.cn],
-        ),
-        (
-            "fdc13_aircraft_dat_EM.csv",
-            [&p.cx, &p.cy, &p.cz, &p.cl, &p.cm, &p.cn],
-        ),
+    for (file, table) in [
+        ("fdc13_aircraft_dat_AM.csv", &data.aerodynamics.coefficients),
+        ("fdc13_aircraft_dat_EM.csv", &data.propulsion.coefficients),
     ] {
+        let rows = table.rows().map(|(_, row)| row);
         let text = oracle(file);
         assert_eq!(
             text.lines().skip(1).count(),
@@ -94,7 +87,7 @@ fn coefficient_tables_equal_fdc_matrices() {
         );
         for (row, line) in rows.iter().zip(text.lines().skip(1)) {
             let fdc: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
-            assert_eq!(**row, fdc, "{file}");
+            assert_eq!(*row, fdc, "{file}");
         }
     }
     let gm1: Vec<f64> = oracle("fdc13_aircraft_dat_GM1.csv")

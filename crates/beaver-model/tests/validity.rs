@@ -71,9 +71,12 @@ fn validity_ranges_come_from_the_aircraft_data() {
     assert_eq!(ranges[1].2, 20f64.to_radians());
     // A file with a reversed alpha range is refused naming the key.
     let text = include_str!("../data/beaver.toml")
-        .replace("valid_alpha_max_deg = 20.0", "valid_alpha_max_deg = -10.0");
+        .replace("alpha_deg = [-5.0, 20.0]", "alpha_deg = [-5.0, -10.0]");
     let e = AircraftData::from_toml_str(&text, "reversed.toml").unwrap_err();
-    assert!(e.to_string().contains("valid_alpha_max_deg"), "{e}");
+    assert!(
+        e.to_string().contains("aerodynamics.validity.alpha_deg"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -147,10 +147,10 @@ fn decoupled_beaver() -> Aircraft {
         "alpha*dr",
         "betadot*b/2V",
     ] {
-        data.aerodynamics.cl[at(k)] = 0.0;
+        data.aerodynamics.coefficients.cl[at(k)] = 0.0;
     }
     for k in ["da", "pb/2V", "alpha*da"] {
-        data.aerodynamics.cn[at(k)] = 0.0;
+        data.aerodynamics.coefficients.cn[at(k)] = 0.0;
     }
     data.mass.jxz_kgm2 = 0.0;
     Aircraft::from_data(data, beaver_model::AtmosphereModel::Fdc)

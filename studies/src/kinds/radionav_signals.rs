@@ -51,36 +51,53 @@ pub fn run(p: &Params, _call: &Call) -> Result<StudyOutput, StudyError> {
         })
     };
     let mut out = StudyOutput::default();
-    // Localizer current over the approach area (horizontal plane, 300 m above the runway).
-    let xs = linspace(-50_000.0, 1_000.0, 103);
-    let ys = linspace(-15_000.0, 15_000.0, 61);
-    let header = ["xf_m", "yf_m", "localizer_current_ua", "localizer_valid"];
-    let labels = MapLabels {
-        title: "Localizer current (positive: right of the centreline, fly left)",
-        x: "distance along the runway axis from the threshold xf [m]",
-        y: "lateral position yf [m]",
-        colorbar: "localizer current [uA]",
-    };
-    let (map, table) = signal_map(xs, ys, &header, &labels, |x, y| {
-        let s = ils.signals(at(x, y, 300.0), STILL, IlsNoiseSample::default());
-        (s.localizer.current_ua, s.localizer.valid)
-    });
-    out.heat("localizer-map", "Localizer current over the approach area at 300 m, saturating at 150 uA; grey outside the Annex 10 coverage (25 NM within 10 deg, 17 NM to 35 deg).", map, table);
-    // Glideslope current in the vertical plane through the centreline.
-    let xs = linspace(-20_000.0, 0.0, 101);
-    let hs = linspace(0.0, 2_000.0, 81);
-    let header = ["xf_m", "hf_m", "glideslope_current_ua", "glideslope_valid"];
-    let labels = MapLabels {
-        title: "Glideslope current on the centreline (positive: above the path, fly down)",
-        x: "distance along the runway axis from the threshold xf [m]",
-        y: "height above the runway [m]",
-        colorbar: "glideslope current [uA]",
-    };
-    let (map, table) = signal_map(xs, hs, &header, &labels, |x, h| {
-        let s = ils.signals(at(x, 0.0, h), STILL, IlsNoiseSample::default());
-        (s.glideslope.current_ua, s.glideslope.valid)
-    });
-    out.heat("glideslope-map", "Glideslope current in the vertical plane of the centreline; grey outside the coverage (10 NM, 0.45 to 1.75 of the glide-path angle).", map, table);
+    // The beam currents mapped over a plane: the localizer in the horizontal plane 300 m
+    // above the runway, the glideslope in the vertical plane through the centreline. Each
+    // map: its name, caption, axes (grid and CSV header), labels, the point of runway frame
+    // (xf, yf, hf) at a grid node (u, v), and the beam it shows.
+    type Place = fn(f64, f64) -> (f64, f64, f64);
+    type Beam = fn(&radionav::IlsSignals) -> &radionav::BeamSignal;
+    let maps: [(&str, &str, [Vec<f64>; 2], [&str; 4], MapLabels, Place, Beam); 2] = [
+        (
+            "localizer-map",
+            "Localizer current over the approach area at 300 m, saturating at 150 uA; grey outside the Annex 10 coverage (25 NM within 10 deg, 17 NM to 35 deg).",
+            [
+                linspace(-50_000.0, 1_000.0, 103),
+                linspace(-15_000.0, 15_000.0, 61),
+            ],
+            ["xf_m", "yf_m", "localizer_current_ua", "localizer_valid"],
+            MapLabels {
+                title: "Localizer current (positive: right of the centreline, fly left)",
+                x: "distance along the runway axis from the threshold xf [m]",
+                y: "lateral position yf [m]",
+                colorbar: "localizer current [uA]",
+            },
+            |x, y| (x, y, 300.0),
+            |s| &s.localizer,
+        ),
+        (
+            "glideslope-map",
+            "Glideslope current in the vertical plane of the centreline; grey outside the coverage (10 NM, 0.45 to 1.75 of the glide-path angle).",
+            [linspace(-20_000.0, 0.0, 101), linspace(0.0, 2_000.0, 81)],
+            ["xf_m", "hf_m", "glideslope_current_ua", "glideslope_valid"],
+            MapLabels {
+                title: "Glideslope current on the centreline (positive: above the path, fly down)",
+                x: "distance along the runway axis from the threshold xf [m]",
+                y: "height above the runway [m]",
+                colorbar: "glideslope current [uA]",
+            },
+            |x, h| (x, 0.0, h),
+            |s| &s.glideslope,
+        ),
+    ];
+    for (name, caption, [us, vs], header, labels, place, beam) in maps {
+        let (map, table) = signal_map(us, vs, &header, &labels, |u, v| {
+            let (xf, yf, hf) = place(u, v);
+            let s = ils.signals(at(xf, yf, hf), STILL, IlsNoiseSample::default());
+            (beam(&s).current_ua, beam(&s).valid)
+        });
+        out.heat(name, caption, map, table);
+    }
     // Glideslope current against height, 5 km from the glideslope antenna.
     let gamma = ils.glide_path_angle_rad();
     let x_gs = runway.glideslope_distance_past_threshold_m;
