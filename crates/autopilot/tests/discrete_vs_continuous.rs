@@ -228,15 +228,23 @@ fn converges(
     e
 }
 
+/// The case of one reference step at t = 1 s, and its continuous-design reference flight.
+fn step_at_one_second(steps: ReferenceSteps) -> (Case, (Vec<State>, Vec<State>)) {
+    let case = Case::new(ReferenceSteps {
+        time_s: 1.0,
+        ..steps
+    });
+    let r = reference(&case);
+    (case, r)
+}
+
 #[test]
 fn pah_pitch_step_converges_to_the_continuous_design() {
     // PAH/RAH at 45 m/s, 1000 m; +5 deg pitch at 1 s.
-    let case = Case::new(ReferenceSteps {
-        time_s: 1.0,
+    let (case, r) = step_at_one_second(ReferenceSteps {
         pitch_rad: 5f64.to_radians(),
         ..ReferenceSteps::default()
     });
-    let r = reference(&case);
     let e = converges("theta, 5 deg PAH step", &case, &r, idx::THETA, true);
     // At the baseline's 50 Hz with the computational delay the pitch response stays within
     // 0.1 deg (2 % of the step) of the continuous design's (measured 0.062 deg).
@@ -249,12 +257,10 @@ fn pah_pitch_step_converges_to_the_continuous_design() {
 #[test]
 fn rah_bank_step_converges_to_the_continuous_design() {
     // +10 deg bank at 1 s.
-    let case = Case::new(ReferenceSteps {
-        time_s: 1.0,
+    let (case, r) = step_at_one_second(ReferenceSteps {
         bank_rad: 10f64.to_radians(),
         ..ReferenceSteps::default()
     });
-    let r = reference(&case);
     let e = converges("phi, 10 deg RAH step", &case, &r, idx::PHI, true);
     // Within 0.15 deg (1.5 % of the step) at 50 Hz (measured 0.095 deg).
     assert!(e[0] < 0.15, "{e:?}");

@@ -119,15 +119,13 @@ fn a_flight_below_the_ground_stops() {
 fn inputs_beyond_the_aircraft_limits_are_refused_naming_the_input() {
     let (_, trim) = cr4520();
     let limits = AircraftData::beaver_fdc().limits;
+    let held = |signals| InputSchedule { trim, signals };
     for (signal, channel) in [
         (step(Channel::EngineSpeed, -5000.0), "engine_speed"),
         (step(Channel::ManifoldPressure, 100.0), "manifold_pressure"),
         (step(Channel::Elevator, -90.0), "elevator"),
     ] {
-        let schedule = InputSchedule {
-            trim,
-            signals: vec![step(Channel::Aileron, 1.0), signal],
-        };
+        let schedule = held(vec![step(Channel::Aileron, 1.0), signal]);
         let e = schedule.check_limits(&limits, 10.0).unwrap_err();
         let ModelError::InputOutsideLimits {
             index, channel: c, ..
@@ -147,32 +145,23 @@ fn inputs_beyond_the_aircraft_limits_are_refused_naming_the_input() {
         duration_s: 1.0,
         ..step(Channel::Elevator, 5.0)
     };
-    let schedule = InputSchedule {
-        trim,
-        signals: vec![late, doublet],
-    };
+    let schedule = held(vec![late, doublet]);
     schedule.check_limits(&limits, 10.0).unwrap();
     // Two steps that add up beyond the limit are refused; a sine counts with its amplitude.
-    let schedule = InputSchedule {
-        trim,
-        signals: vec![
-            step(Channel::EngineSpeed, 300.0),
-            InputSignal {
-                start_s: 2.0,
-                ..step(Channel::EngineSpeed, 300.0)
-            },
-        ],
-    };
+    let schedule = held(vec![
+        step(Channel::EngineSpeed, 300.0),
+        InputSignal {
+            start_s: 2.0,
+            ..step(Channel::EngineSpeed, 300.0)
+        },
+    ]);
     assert!(schedule.check_limits(&limits, 10.0).is_err());
     let sine = InputSignal {
         shape: Shape::Sine,
         duration_s: 4.0,
         ..step(Channel::EngineSpeed, 600.0)
     };
-    let schedule = InputSchedule {
-        trim,
-        signals: vec![sine],
-    };
+    let schedule = held(vec![sine]);
     assert!(schedule.check_limits(&limits, 10.0).is_err());
 }
 
