@@ -33,7 +33,6 @@ macro_rules! study_params {
             #[serde(default)]
             pub description: String,
             /// Random seed (for studies that draw random numbers).
-            #[serde(default)]
             pub seed: Option<u64>,
             $($body)*
         }

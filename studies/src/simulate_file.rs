@@ -31,7 +31,6 @@ pub struct SimulationFile {
     pub wind: WindProfile,
     /// Turbulence, as in the studies' `[turbulence]` tables, sampled every `step_s`
     /// (default none).
-    #[serde(default)]
     pub turbulence: Option<TurbulenceConfig>,
     /// Increments added to the trimmed inputs.
     #[serde(default)]

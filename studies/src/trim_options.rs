@@ -23,7 +23,6 @@ pub struct TrimOptions {
         value_name = "M_S",
         conflicts_with = "flight_path_angle_deg"
     )]
-    #[serde(default)]
     pub climb_rate_mps: Option<f64>,
     /// Flight-path angle [deg].
     #[arg(
@@ -31,7 +30,6 @@ pub struct TrimOptions {
         value_name = "DEG",
         allow_hyphen_values = true
     )]
-    #[serde(default)]
     pub flight_path_angle_deg: Option<f64>,
     /// Turn rate [deg/s], positive to the right.
     #[arg(
@@ -86,7 +84,6 @@ pub struct TrimOptions {
         value_name = "INHG",
         conflicts_with_all = ["climb_rate_mps", "flight_path_angle_deg"]
     )]
-    #[serde(default)]
     pub manifold_pressure_inhg: Option<f64>,
     /// Atmosphere model.
     #[arg(long = "atmosphere", value_enum, default_value_t = AtmosphereChoice::Fdc)]

@@ -87,7 +87,6 @@ pub struct Approach {
     pub touchdown_y_m: f64,
     /// Why the approach did not reach the decision height coupled (then the values at the
     /// decision height are NaN and it counts outside the window).
-    #[serde(default)]
     pub failure: Option<String>,
 }
 

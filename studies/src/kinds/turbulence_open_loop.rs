@@ -58,7 +58,6 @@ pub struct Condition {
     /// Welch segment length in output samples (a power of two).
     pub segment_samples: usize,
     /// Length of the time histories shown [s] (default: all).
-    #[serde(default)]
     pub shown_s: Option<f64>,
     /// Mean wind (default calm).
     #[serde(default)]

@@ -35,7 +35,6 @@ crate::study_params! {
         pub crosswind: WindProfile,
         /// Optional turbulence on top, the same gusts in every case (seeded from the study
         /// seed; none by default).
-        #[serde(default)]
         pub turbulence: Option<TurbulenceConfig>
     }
 }

@@ -351,29 +351,21 @@ pub struct TurbulenceConfig {
     pub model: TurbulenceModel,
     /// MIL-F-8785C level setting intensities versus height. Without it all three
     /// `sigma_*_mps` are required.
-    #[serde(default)]
     pub intensity: Option<TurbulenceIntensity>,
     /// Mean wind at 20 ft [m/s] for the low-altitude intensities (default: the level's
     /// 15, 30 or 45 kt). Needs `intensity`.
-    #[serde(default)]
     pub wind_20ft_mps: Option<f64>,
     /// rms longitudinal gust [m/s], constant with height (overrides `intensity`).
-    #[serde(default)]
     pub sigma_u_mps: Option<f64>,
     /// rms lateral gust [m/s], constant with height.
-    #[serde(default)]
     pub sigma_v_mps: Option<f64>,
     /// rms vertical gust [m/s], constant with height.
-    #[serde(default)]
     pub sigma_w_mps: Option<f64>,
     /// Longitudinal scale length [m], constant with height (default: MIL-F-8785C vs height).
-    #[serde(default)]
     pub scale_length_u_m: Option<f64>,
     /// Lateral scale length [m] in the model's convention (MIL-HDBK-1797: half-length).
-    #[serde(default)]
     pub scale_length_v_m: Option<f64>,
     /// Vertical scale length [m] in the model's convention (MIL-HDBK-1797: half-length).
-    #[serde(default)]
     pub scale_length_w_m: Option<f64>,
     /// Generate the rotational gusts p, q, r (default false; FDC has none).
     #[serde(default)]
@@ -381,7 +373,6 @@ pub struct TurbulenceConfig {
     /// Wing span b for the rotational gusts [m]. This crate knows no aircraft: without a
     /// value the one who flies an aircraft through the turbulence gives that aircraft's span
     /// ([`TurbulenceConfig::with_default_span`]); rotational gusts without a span are refused.
-    #[serde(default)]
     pub span_m: Option<f64>,
 }
 

@@ -42,10 +42,8 @@ crate::study_params! {
         #[serde(default)]
         pub crosswind_mps: f64,
         /// Turbulence (none if absent).
-        #[serde(default)]
         pub turbulence: Option<TurbulenceConfig>,
         /// ILS steady-state errors drawn within the category's ICAO tolerances.
-        #[serde(default)]
         pub ils_errors: Option<Category>,
         /// AGARD beam noise on both ILS signals.
         #[serde(default)]
