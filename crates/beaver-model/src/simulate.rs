@@ -247,6 +247,9 @@ impl InputSchedule {
                 .flat_map(|s| s.breakpoints())
                 .filter(|&t| t <= end_s),
         );
+        // In time order, so the error names the first time the inputs leave the limits.
+        times.sort_by(f64::total_cmp);
+        times.dedup();
         for &t in &times {
             for (left, u) in [(false, self.controls(t)), (true, self.controls_before(t))] {
                 for channel in Channel::ALL {

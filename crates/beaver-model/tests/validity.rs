@@ -155,7 +155,13 @@ fn inputs_beyond_the_aircraft_limits_are_refused_naming_the_input() {
             ..step(Channel::EngineSpeed, 300.0)
         },
     ]);
-    assert!(schedule.check_limits(&limits, 10.0).is_err());
+    // The error names the first time beyond the limit (the second step's start), not the
+    // end of the flight, where the sum is beyond it too.
+    let e = schedule.check_limits(&limits, 10.0).unwrap_err();
+    let ModelError::InputOutsideLimits { time_s, .. } = e else {
+        panic!("expected InputOutsideLimits, got {e}");
+    };
+    assert_eq!(time_s, 2.0, "{e}");
     let sine = InputSignal {
         shape: Shape::Sine,
         duration_s: 4.0,
