@@ -130,6 +130,19 @@ pub enum Metric {
     Flag(bool),
 }
 
+/// One judged criterion: what was measured, its value, the limit and the verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CriterionRow {
+    /// The criterion as the study's table names it (unit in brackets).
+    pub label: String,
+    /// The measured value.
+    pub value: f64,
+    /// The limit, as text (`<= 15`).
+    pub limit: String,
+    /// Whether it is met.
+    pub met: bool,
+}
+
 /// What a study produces; written by the runner.
 #[derive(Debug, Clone, Default)]
 pub struct StudyOutput {
@@ -143,6 +156,8 @@ pub struct StudyOutput {
     pub headline: Option<String>,
     /// Markdown paragraphs (tables of mode characteristics, criteria) for the report.
     pub notes: Vec<String>,
+    /// The criteria the study judged, in its table's order (read by `envelope-criteria`).
+    pub criteria: Vec<CriterionRow>,
     /// A shard's share of a batch study, written instead of figures (see [`crate::batch`]).
     pub partial: Option<Partial>,
 }
@@ -257,6 +272,26 @@ pub struct Call<'a> {
     pub ctx: &'a StudyContext,
     /// Runs another study (for meta-kinds).
     pub runner: Runner,
+}
+
+impl Call<'_> {
+    /// An invalid-parameter error in this study's file.
+    pub fn invalid(&self, field: &str, message: String) -> StudyError {
+        StudyError::Invalid {
+            context: self.file.into(),
+            field: field.into(),
+            message,
+        }
+    }
+
+    /// The study file `name.toml` beside this one (for meta-kinds); an error names `field`.
+    pub fn sibling(&self, field: &str, name: &str) -> Result<StudyDef, StudyError> {
+        let dir = std::path::Path::new(self.file)
+            .parent()
+            .unwrap_or(std::path::Path::new("."));
+        StudyDef::load(dir.join(format!("{name}.toml")))
+            .map_err(|e| self.invalid(field, format!("cannot read study `{name}`: {e}")))
+    }
 }
 
 /// Which share of a batch to compute: runs with `index % count == number - 1`.

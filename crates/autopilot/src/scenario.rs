@@ -7,7 +7,7 @@ use crate::modes::{AsymmetricMode, ModeState, SymmetricMode};
 use crate::sim::{
     ClosedLoopResult, ClosedLoopSettings, Environment, NavAids, PilotThrottle, engagement, fly,
 };
-use crate::{Actuators, AutopilotError};
+use crate::{Actuators, AutopilotError, LoopAnalysis, analyse_loops};
 use beaver_model::{Aircraft, Controls, State, WindInput, cidx, idx};
 use radionav::{Ils, IlsNoise, Runway, RunwayFramePosition, Vor, VorStation};
 use trim_lin::{TrimSpec, VerticalPath, trim};
@@ -233,5 +233,19 @@ impl Scenario {
     pub fn fly_calm(&self, gains: GainSet) -> Result<ClosedLoopResult, AutopilotError> {
         let mut ap = self.autopilot(gains);
         self.fly_with(&mut ap, &mut |_, _| WindInput::zeros(), None)
+    }
+
+    /// The linear loop analysis (margins at the actuators, closed-loop poles and model) of
+    /// the autopilot engaged with `gains` at the scenario's start ([`analyse_loops`]).
+    pub fn loop_analysis(&self, gains: GainSet) -> Result<LoopAnalysis, AutopilotError> {
+        let autopilot = self.autopilot(gains);
+        analyse_loops(
+            &self.aircraft,
+            &self.x0,
+            &self.u0,
+            &autopilot,
+            &self.actuators,
+            &self.nav,
+        )
     }
 }

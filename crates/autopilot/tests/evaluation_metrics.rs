@@ -6,7 +6,7 @@
 use autopilot::envelope::{
     Configuration, LinearPoints, heading_select, ils_calm, linear_scenario, step_metrics,
 };
-use autopilot::{BASELINE_GAINS_TOML, GainSet, ReferenceSteps, Scenario, analyse_loops};
+use autopilot::{BASELINE_GAINS_TOML, GainSet, ReferenceSteps, Scenario};
 use beaver_model::idx;
 use nalgebra::DVector;
 
@@ -113,15 +113,7 @@ fn the_linear_closed_loop_follows_the_nonlinear_flight_of_a_small_step() {
     let g = baseline();
     let base =
         linear_scenario(Configuration::PahRah, 45.0, 600.0, &LinearPoints::default()).unwrap();
-    let an = analyse_loops(
-        &base.aircraft,
-        &base.x0,
-        &base.u0,
-        &base.autopilot(g.clone()),
-        &base.actuators,
-        &base.nav,
-    )
-    .unwrap();
+    let an = base.loop_analysis(g.clone()).unwrap();
     let model = an.closed_loop_model();
     let (t_step, dt, duration) = (1.0, 0.02, 16.0);
     for (input, var, step_rad) in [

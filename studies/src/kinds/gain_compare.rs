@@ -19,11 +19,7 @@ crate::study_params! {
 /// Runs the study.
 pub fn run(p: &Params, call: &Call) -> Result<StudyOutput, StudyError> {
     let Call { file, ctx, .. } = *call;
-    let invalid = |field: &str, message: String| StudyError::Invalid {
-        context: file.into(),
-        field: field.into(),
-        message,
-    };
+    let invalid = |field: &str, message: String| call.invalid(field, message);
     if p.gain_sets.len() < 2 {
         return Err(invalid("gain_sets", "needs two or more gain sets".into()));
     }
@@ -33,9 +29,8 @@ pub fn run(p: &Params, call: &Call) -> Result<StudyOutput, StudyError> {
             "a comparison cannot compare itself".into(),
         ));
     }
+    let target = call.sibling("study", &p.study)?;
     let dir = Path::new(file).parent().unwrap_or(Path::new("."));
-    let target = StudyDef::load(dir.join(format!("{}.toml", p.study)))
-        .map_err(|e| invalid("study", format!("cannot read study `{}`: {e}", p.study)))?;
     let gains: Vec<_> = p
         .gain_sets
         .iter()

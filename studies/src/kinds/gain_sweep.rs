@@ -14,7 +14,7 @@ use crate::figure::HeatMap;
 use crate::output::Table;
 use ::autopilot::GainSet;
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// One axis of the grid.
 #[derive(Debug, Clone, Deserialize)]
@@ -237,11 +237,7 @@ impl Batch for Sweep<'_> {
 /// Runs the study.
 pub fn run(p: &Params, call: &Call) -> Result<StudyOutput, StudyError> {
     let Call { file, ctx, runner } = *call;
-    let invalid = |field: &str, message: String| StudyError::Invalid {
-        context: file.into(),
-        field: field.into(),
-        message,
-    };
+    let invalid = |field: &str, message: String| call.invalid(field, message);
     for (name, axis) in [("x", &p.x), ("y", &p.y)] {
         if axis.scales.is_empty() || axis.scales.iter().any(|s| !s.is_finite() || *s < 0.0) {
             return Err(invalid(
@@ -253,9 +249,7 @@ pub fn run(p: &Params, call: &Call) -> Result<StudyOutput, StudyError> {
     if p.study == p.name {
         return Err(invalid("study", "a gain sweep cannot sweep itself".into()));
     }
-    let dir = Path::new(file).parent().unwrap_or(Path::new("."));
-    let target = StudyDef::load(dir.join(format!("{}.toml", p.study)))
-        .map_err(|e| invalid("study", format!("cannot read study `{}`: {e}", p.study)))?;
+    let target = call.sibling("study", &p.study)?;
     let path = super::autopilot::gains_path(file, &p.gains, ctx);
     let text = std::fs::read_to_string(&path).map_err(|e| StudyError::io(&path, e))?;
     // Validate the base set once, so a bad file is reported as itself.

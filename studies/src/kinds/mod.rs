@@ -3,6 +3,7 @@
 
 pub(crate) mod autopilot;
 pub mod display;
+mod envelope_criteria;
 mod frequency_response;
 pub mod gain_compare;
 mod gain_sweep;
@@ -68,6 +69,7 @@ pub const REGISTRY: &[KindSpec] = &[
     kind!("ils-monte-carlo", monte_carlo),
     kind!("gain-sweep", gain_sweep),
     kind!("gain-compare", gain_compare),
+    kind!("envelope-criteria", envelope_criteria),
     kind!("handling-qualities", handling_qualities),
 ];
 

@@ -304,6 +304,14 @@ impl Criteria {
     /// Sets `criteria_met` and returns the criteria table for gain set `gain_set`.
     pub fn finish(self, out: &mut StudyOutput, gain_set: &str) -> String {
         out.flag("criteria_met", self.all_met);
+        out.criteria = (self.rows.iter())
+            .map(|(label, value, limit, met)| crate::base::CriterionRow {
+                label: label.clone(),
+                value: *value,
+                limit: limit.clone(),
+                met: *met,
+            })
+            .collect();
         criteria_note(gain_set, &self.rows)
     }
 }
