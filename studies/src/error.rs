@@ -156,6 +156,19 @@ pub fn key_line(text: &str, path: &str) -> Option<usize> {
     found
 }
 
+/// The first key of a TOML document named `name` (at any depth: `altitude_m` finds
+/// `trim.altitude_m`), as its dotted path and 1-based line.
+pub fn key_named(text: &str, name: &str) -> Option<(String, usize)> {
+    let mut found = None;
+    visit_keys(text, &mut |p, key, _| {
+        let last = p.rsplit('.').next().unwrap_or(p);
+        if last == name && found.is_none() {
+            found = Some((p.to_string(), line_of(text, key.start)));
+        }
+    });
+    found
+}
+
 /// Reads and parses a TOML file.
 pub fn load_toml<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Result<T, StudyError> {
     let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;

@@ -19,7 +19,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), StudyError> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, bytes).map_err(|e| StudyError::io(&tmp, e))?;
+    std::fs::write(&tmp, bytes).map_err(|e| {
+        // A write that fails part-way (a full disk) leaves no temporary file behind.
+        let _ = std::fs::remove_file(&tmp);
+        StudyError::io(&tmp, e)
+    })?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         StudyError::io(path, e)
@@ -131,8 +135,10 @@ mod tests {
         assert_eq!(compact_numbers(ordinary), ordinary);
     }
 
-    /// A reader polling the final name while a large file is written sees either nothing or
-    /// the whole file, never a prefix; and a failed write leaves no temporary file behind.
+    /// A reader polling the final name while a large file is written three times sees no
+    /// file (before the first rename) or the whole file, never a prefix or an empty file -
+    /// and it has read the whole file at least once (its last read, after the writes); a
+    /// failed write leaves no temporary file behind.
     #[test]
     fn an_interrupted_write_leaves_no_partial_file() {
         let dir = std::env::temp_dir().join(format!("atomic-{}", std::process::id()));
@@ -142,21 +148,24 @@ mod tests {
         let content: Vec<u8> = (0..20_000_000u32).map(|i| b'0' + (i % 10) as u8).collect();
         let stop = std::sync::atomic::AtomicBool::new(false);
         std::thread::scope(|s| {
-            s.spawn(|| {
-                while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+            let reader = s.spawn(|| {
+                let mut whole = 0;
+                loop {
+                    let last = stop.load(std::sync::atomic::Ordering::Acquire);
                     if let Ok(seen) = std::fs::read(&path) {
-                        assert!(
-                            seen.is_empty() || seen.len() == content.len(),
-                            "saw a partial file of {} bytes",
-                            seen.len()
-                        );
+                        assert!(seen == content, "saw a file of {} bytes", seen.len());
+                        whole += 1;
+                    }
+                    if last {
+                        return whole;
                     }
                 }
             });
             for _ in 0..3 {
                 write_atomic(&path, &content).unwrap();
             }
-            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            stop.store(true, std::sync::atomic::Ordering::Release);
+            assert!(reader.join().unwrap() >= 1, "the reader never saw the file");
         });
         // Writing onto a folder fails at the rename: the temporary file must be gone.
         let folder = dir.join("a-folder");

@@ -69,11 +69,14 @@ impl SimulationFile {
         Ok(sim)
     }
 
-    /// A range error at dotted key `path`, located in the file.
+    /// A range error at dotted key `path`, located in the file: at the key's line, or for a
+    /// key that is missing, at the line of the nearest table above it that is there.
     fn invalid(&self, path: &str, message: String) -> StudyError {
         let Source { file, text } = &self.source;
+        let line = std::iter::successors(Some(path), |p| p.rsplit_once('.').map(|(head, _)| head))
+            .find_map(|p| key_line(text, p));
         StudyError::Invalid {
-            context: match key_line(text, path) {
+            context: match line {
                 Some(line) => format!("{file}:{line}"),
                 None => file.clone(),
             },
@@ -148,7 +151,12 @@ impl SimulationFile {
     /// Trims and flies it. Open-loop inputs beyond the aircraft's limits are refused; unless
     /// `allow_outside_validity`, leaving the model's validity stops the flight with an error.
     pub fn run(&self, allow_outside_validity: bool) -> Result<SimulationResult, StudyError> {
-        let (aircraft, t) = self.trim.trim()?;
+        let (aircraft, t) = self.trim.trim().map_err(|e| match e {
+            StudyError::Trim(trim_lin::TrimError::InvalidSpec { field, message }) => {
+                self.invalid(&format!("trim.{field}"), message)
+            }
+            other => other,
+        })?;
         let schedule = InputSchedule {
             trim: t.controls,
             signals: self.inputs.clone(),

@@ -13,7 +13,7 @@ fn study_dir(test: &str, files: &[&str]) -> PathBuf {
     let src = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempdir(&format!("defs-{test}"));
     std::fs::create_dir_all(dir.join("gains")).unwrap();
-    for g in ["baseline", "damped"] {
+    for g in ["baseline", "damped", "envelope"] {
         let name = format!("gains/{g}.toml");
         std::fs::copy(src.join(&name), dir.join(&name)).unwrap();
     }
@@ -105,14 +105,41 @@ fn monte_carlo_is_the_same_on_any_threads_and_shards_and_follows_the_seed() {
     // The numbers are sane and another seed draws other approaches.
     let m = metrics(&one, "ils-monte-carlo");
     assert_eq!(m["runs"], 6.0);
+    // The headline and the spread are those of the run table: recomputed from
+    // window-touchdown.csv with the study's Cat I window, and the sample standard deviation
+    // of the height error at the decision height (approaches that did not reach it left out).
+    let study: toml::Table =
+        toml::from_str(&std::fs::read_to_string(defs.join("ils-monte-carlo.toml")).unwrap())
+            .unwrap();
+    let window = |key: &str| study[key].as_float().unwrap();
+    let (gs_max, loc_max) = (window("window_gs_ua"), window("window_loc_ua"));
+    let csv = std::fs::read_to_string(one.join("ils-monte-carlo/window-touchdown.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 6);
+    let inside = rows
+        .iter()
+        .filter(|r| r[col("gs_dh_ua")].abs() <= gs_max && r[col("loc_dh_ua")].abs() <= loc_max)
+        .count();
+    let flagged = rows.iter().filter(|r| r[col("in_window")] == 1.0).count();
+    assert_eq!(flagged, inside);
     let share = m["cat1_window_share_pct"].as_f64().unwrap();
-    assert!((0.0..=100.0).contains(&share));
-    // Moderate turbulence moves the aircraft metres off the path at 60 m, not centimetres
-    // and not hundreds of metres.
+    assert_eq!(share, 100.0 * inside as f64 / 6.0);
+    let h: Vec<f64> = (rows.iter())
+        .map(|r| r[col("vertical_dh_m")])
+        .filter(|v| v.is_finite())
+        .collect();
+    let mean = h.iter().sum::<f64>() / h.len() as f64;
+    let var = h.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (h.len() - 1) as f64;
     let sd = m["vertical_deviation_dh_sd_m"].as_f64().unwrap();
     assert!(
-        sd > 0.3 && sd < 30.0,
-        "vertical SD at the decision height {sd} m"
+        (sd - var.sqrt()).abs() < 1e-9 * sd,
+        "{sd} vs {}",
+        var.sqrt()
     );
     let other = tempdir("mc-seed");
     ok(&run(&defs, &other, &[&runs[..], &["--seed", "7"]].concat()));

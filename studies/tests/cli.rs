@@ -42,11 +42,23 @@ fn trim_table_and_turn_options() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("isa1976"), "{out}");
+    // The table's values (8 decimals) obey the options by kinematics: the heading, the
+    // flight-path angle asin(climb rate / V) and the turn rate (q sin phi + r cos phi) / cos theta.
+    let value = |key: &str| -> f64 {
+        let line = out.lines().find(|l| l.starts_with(key)).unwrap();
+        line.split_whitespace().nth(1).unwrap().parse().unwrap()
+    };
+    let (phi, theta) = (value("phi_rad"), value("theta_rad"));
+    let turn_rate = (value("q_radps") * phi.sin() + value("r_radps") * phi.cos()) / theta.cos();
+    assert!((value("psi_rad") - 1.5 * std::f64::consts::PI).abs() < 1e-8);
+    assert!((value("flight_path_angle_rad") - (1.5f64 / 40.0).asin()).abs() < 1e-8);
     assert!(
-        out.contains("phi_rad")
-            && out.contains("manifold_pressure_inhg")
-            && out.contains("isa1976")
+        (turn_rate - (-4f64).to_radians()).abs() < 1e-7,
+        "{turn_rate}"
     );
+    assert_eq!((value("airspeed_mps"), value("altitude_m")), (40.0, 500.0));
+    assert!(value("manifold_pressure_inhg") > 0.0);
 }
 
 #[test]

@@ -71,6 +71,9 @@ fn twenty_tries_of_two_concurrent_runs_into_one_folder_lose_nothing() {
     std::fs::create_dir_all(&stale_dir).unwrap();
     std::fs::write(stale_dir.join("metrics.json"), b"{").unwrap();
     std::fs::write(out.join(format!(".README.md.tmp-{DEAD_PID}")), b"#").unwrap();
+    // And one inside a folder of the output that no run replaces.
+    std::fs::create_dir_all(out.join("notes")).unwrap();
+    std::fs::write(out.join(format!("notes/.draft.md.tmp-{DEAD_PID}")), b"#").unwrap();
     let mut waited = 0;
     for i in 0..TRIES {
         // Even tries race on one study (a replacement against a replacement), odd ones on

@@ -131,7 +131,13 @@ fn simulate_range_errors_name_file_line_and_key() {
             "{HEAD}[simulation]\nduration_s = 10.0\n[[inputs]]\nchannel = \"aileron\"\n\
              shape = \"pulse\"\nstart_s = 1.0\namplitude = 2.0\n"
         ),
-        &["sim.toml", "inputs[0].duration_s"],
+        &["sim.toml:6:", "inputs[0].duration_s"],
+    );
+    // A trim condition out of range names its key and line in [trim].
+    simulate_error(
+        "trim-altitude",
+        "[trim]\nairspeed_mps = 45.0\naltitude_m = 50000.0\n[simulation]\nduration_s = 10.0\n",
+        &["sim.toml:3:", "trim.altitude_m", "50000"],
     );
     // A wrong type names the key.
     simulate_error(
@@ -364,4 +370,43 @@ fn extreme_values_are_printed_short() {
         &["inputs[0].amplitude"],
     );
     assert!(e.len() < 300, "{e}");
+}
+
+/// A study's trim condition outside the model's domain is named with the study file, line and
+/// key; so is a grid value outside it, which is an error, not a grey cell of the map.
+#[test]
+fn a_study_trim_outside_the_atmosphere_names_file_line_and_key() {
+    let dir = tempdir("trim-domain");
+    let defs = dir.join("defs");
+    std::fs::create_dir_all(&defs).unwrap();
+    let src = env!("CARGO_MANIFEST_DIR");
+    let base = std::fs::read_to_string(format!("{src}/trim-envelope.toml")).unwrap();
+    let line =
+        |text: &str, start: &str| text.lines().position(|l| l.starts_with(start)).unwrap() + 1;
+    let cases = [
+        (
+            "grid",
+            "altitudes_m = [0.0,",
+            "altitudes_m = [-5000.0,",
+            "altitudes_m",
+            "altitudes_m",
+        ),
+        (
+            "design",
+            "altitude_m = 2000.0",
+            "altitude_m = 90000.0",
+            "trim.altitude_m",
+            "altitude_m =",
+        ),
+    ];
+    for (name, from, to, key, start) in cases {
+        assert!(base.contains(from), "{from}");
+        let text = base.replace(from, to);
+        std::fs::write(defs.join("trim-envelope.toml"), &text).unwrap();
+        let o = common::run(&defs, &dir.join(name), &["trim-envelope"]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let needle = format!("trim-envelope.toml:{}: `{key}`", line(&text, start));
+        assert!(err.contains(&needle), "`{needle}` not in {err}");
+    }
 }

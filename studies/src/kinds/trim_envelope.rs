@@ -10,6 +10,7 @@ use crate::figure::{Figure, HeatMap, Panel, Series};
 use crate::output::Table;
 use crate::trim_options::TrimOptions;
 use beaver_model::{cidx, idx};
+use trim_lin::TrimError;
 
 crate::study_params! {
     /// Parameters of a `trim-envelope` study.
@@ -36,17 +37,33 @@ const QUANTITIES: [(&str, &str); 5] = [
     ("rudder_deg", "rudder δr [deg]"),
 ];
 
-/// The five quantities, or None where the condition cannot be trimmed within the limits.
-fn quantities(o: &TrimOptions) -> Option<[f64; 5]> {
+/// The five quantities, or None where the condition cannot be trimmed within the limits (a
+/// grey cell). A condition outside the model's domain (an altitude beyond the atmosphere, an
+/// airspeed <= 0) is an error, not a cell: it names the grid key that holds the value (`grid`:
+/// the trim's field and the grid key of each of the grid's two axes).
+fn quantities(
+    o: &TrimOptions,
+    grid: [(&str, &'static str); 2],
+) -> Result<Option<[f64; 5]>, StudyError> {
     match o.trim() {
-        Ok((_, t)) => Some([
+        Ok((_, t)) => Ok(Some([
             t.state[idx::ALPHA].to_degrees(),
             t.controls[cidx::ELEVATOR].to_degrees(),
             t.controls[cidx::MANIFOLD_PRESSURE],
             t.controls[cidx::AILERON].to_degrees(),
             t.controls[cidx::RUDDER].to_degrees(),
-        ]),
-        Err(_) => None,
+        ])),
+        Err(StudyError::Trim(TrimError::InvalidSpec { field, message })) => {
+            let key = grid
+                .iter()
+                .find(|(f, _)| *f == field)
+                .map_or(field, |g| g.1);
+            Err(StudyError::Trim(TrimError::InvalidSpec {
+                field: key,
+                message: format!("holds a value the trim refuses: {field} {message}"),
+            }))
+        }
+        Err(_) => Ok(None),
     }
 }
 
@@ -73,30 +90,42 @@ impl Batch for Params {
 
     fn run(&self, index: usize) -> Result<Option<[f64; 5]>, StudyError> {
         let first = self.airspeeds_mps.len() * self.altitudes_m.len();
-        let options = if index < first {
+        let (options, grid) = if index < first {
             let (ix, iy) = (
                 index % self.airspeeds_mps.len(),
                 index / self.airspeeds_mps.len(),
             );
-            TrimOptions {
+            let o = TrimOptions {
                 airspeed_mps: self.airspeeds_mps[ix],
                 altitude_m: self.altitudes_m[iy],
                 ..self.trim
-            }
+            };
+            (
+                o,
+                [
+                    ("airspeed_mps", "airspeeds_mps"),
+                    ("altitude_m", "altitudes_m"),
+                ],
+            )
         } else {
             let k = index - first;
             let (ix, iy) = (
                 k % self.turn_rates_degps.len(),
                 k / self.turn_rates_degps.len(),
             );
-            TrimOptions {
+            let o = TrimOptions {
                 turn_rate_degps: self.turn_rates_degps[ix],
                 climb_rate_mps: Some(self.climb_rates_mps[iy]),
                 flight_path_angle_deg: None,
                 ..self.trim
-            }
+            };
+            let grid = [
+                ("turn_rate", "turn_rates_degps"),
+                ("flight_path_angle", "climb_rates_mps"),
+            ];
+            (o, grid)
         };
-        Ok(quantities(&options))
+        quantities(&options, grid)
     }
 
     fn finish(&self, runs: Vec<Option<[f64; 5]>>) -> Result<StudyOutput, StudyError> {
@@ -214,7 +243,8 @@ fn finish(p: &Params, runs: &[Option<[f64; 5]>]) -> Result<StudyOutput, StudyErr
     for (q, (key, _)) in QUANTITIES.iter().enumerate() {
         out.metric(
             format!("design_{key}"),
-            quantities(&p.trim).map_or(f64::NAN, |v| v[q]),
+            // The design point trims (checked before the grid).
+            (quantities(&p.trim, [("", ""); 2]).ok().flatten()).map_or(f64::NAN, |v| v[q]),
         );
     }
     out.headline = Some("design_manifold_pressure_inhg".into());

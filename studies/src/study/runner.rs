@@ -153,10 +153,25 @@ pub fn run_def(def: &StudyDef, ctx: &StudyContext) -> Result<StudyOutput, StudyE
     (kind.run)(&def.text, &call).map_err(|e| locate_setting(e, &def.text, &file))
 }
 
-/// A setting the autopilot refused, located in the study file (`pah-step.toml:12: `duration_s`
-/// must be ...`; the file alone when the value is a default the file does not write).
+/// A setting the autopilot or the trim refused, located in the study file (`pah-step.toml:12:
+/// `duration_s` must be ...`; the file alone when the value is a default the file does not
+/// write).
 fn locate_setting(e: StudyError, text: &str, file: &str) -> StudyError {
     match e {
+        StudyError::Trim(trim_lin::TrimError::InvalidSpec { field, message }) => {
+            match crate::error::key_named(text, field) {
+                Some((path, line)) => StudyError::Invalid {
+                    context: format!("{file}:{line}"),
+                    field: path,
+                    message,
+                },
+                None => StudyError::Invalid {
+                    context: file.to_string(),
+                    field: field.into(),
+                    message,
+                },
+            }
+        }
         StudyError::Autopilot(autopilot::AutopilotError::InvalidSetting { field, message }) => {
             StudyError::Invalid {
                 context: crate::key_line(text, field)

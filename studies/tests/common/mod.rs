@@ -114,12 +114,21 @@ pub fn assert_same_files(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec
     }
 }
 
-/// The names in `dir` that start with a dot (temporaries), but the folder's lock file.
+/// The paths below `dir` (in every folder, relative to `dir`) whose names start with a dot
+/// (temporaries), but the output folder's lock file.
 pub fn temporaries(dir: &Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.') && n != ".lock")
-        .collect()
+    let mut found = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name != ".lock" {
+            found.push(name);
+        } else if e.path().is_dir() {
+            found.extend(
+                temporaries(&e.path())
+                    .into_iter()
+                    .map(|n| format!("{name}/{n}")),
+            );
+        }
+    }
+    found
 }
