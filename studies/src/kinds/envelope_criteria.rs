@@ -192,7 +192,7 @@ impl Batch for Judged<'_> {
 pub fn run(p: &Params, call: &Call) -> Result<StudyOutput, StudyError> {
     let Call { file, ctx, runner } = *call;
     let invalid = |field: &str, message: String| call.invalid(field, message);
-    if p.studies.is_empty() || p.studies.iter().any(|s| *s == p.name) {
+    if p.studies.is_empty() || p.studies.contains(&p.name) {
         return Err(invalid("studies", "needs one or more other studies".into()));
     }
     if p.airspeeds_mps.is_empty() || p.airspeeds_mps.iter().any(|v| !(*v > 0.0 && v.is_finite())) {

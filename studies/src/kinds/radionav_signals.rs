@@ -52,45 +52,50 @@ pub fn run(p: &Params, _call: &Call) -> Result<StudyOutput, StudyError> {
     };
     let mut out = StudyOutput::default();
     // The beam currents mapped over a plane: the localizer in the horizontal plane 300 m
-    // above the runway, the glideslope in the vertical plane through the centreline. Each
-    // map: its name, caption, axes (grid and CSV header), labels, the point of runway frame
-    // (xf, yf, hf) at a grid node (u, v), and the beam it shows.
-    type Place = fn(f64, f64) -> (f64, f64, f64);
-    type Beam = fn(&radionav::IlsSignals) -> &radionav::BeamSignal;
-    let maps: [(&str, &str, [Vec<f64>; 2], [&str; 4], MapLabels, Place, Beam); 2] = [
-        (
-            "localizer-map",
-            "Localizer current over the approach area at 300 m, saturating at 150 uA; grey outside the Annex 10 coverage (25 NM within 10 deg, 17 NM to 35 deg).",
-            [
+    // above the runway, the glideslope in the vertical plane through the centreline.
+    let maps = [
+        BeamMap {
+            name: "localizer-map",
+            caption: "Localizer current over the approach area at 300 m, saturating at 150 uA; grey outside the Annex 10 coverage (25 NM within 10 deg, 17 NM to 35 deg).",
+            grid: [
                 linspace(-50_000.0, 1_000.0, 103),
                 linspace(-15_000.0, 15_000.0, 61),
             ],
-            ["xf_m", "yf_m", "localizer_current_ua", "localizer_valid"],
-            MapLabels {
+            header: ["xf_m", "yf_m", "localizer_current_ua", "localizer_valid"],
+            labels: MapLabels {
                 title: "Localizer current (positive: right of the centreline, fly left)",
                 x: "distance along the runway axis from the threshold xf [m]",
                 y: "lateral position yf [m]",
                 colorbar: "localizer current [uA]",
             },
-            |x, y| (x, y, 300.0),
-            |s| &s.localizer,
-        ),
-        (
-            "glideslope-map",
-            "Glideslope current in the vertical plane of the centreline; grey outside the coverage (10 NM, 0.45 to 1.75 of the glide-path angle).",
-            [linspace(-20_000.0, 0.0, 101), linspace(0.0, 2_000.0, 81)],
-            ["xf_m", "hf_m", "glideslope_current_ua", "glideslope_valid"],
-            MapLabels {
+            place: |x, y| (x, y, 300.0),
+            beam: |s| &s.localizer,
+        },
+        BeamMap {
+            name: "glideslope-map",
+            caption: "Glideslope current in the vertical plane of the centreline; grey outside the coverage (10 NM, 0.45 to 1.75 of the glide-path angle).",
+            grid: [linspace(-20_000.0, 0.0, 101), linspace(0.0, 2_000.0, 81)],
+            header: ["xf_m", "hf_m", "glideslope_current_ua", "glideslope_valid"],
+            labels: MapLabels {
                 title: "Glideslope current on the centreline (positive: above the path, fly down)",
                 x: "distance along the runway axis from the threshold xf [m]",
                 y: "height above the runway [m]",
                 colorbar: "glideslope current [uA]",
             },
-            |x, h| (x, 0.0, h),
-            |s| &s.glideslope,
-        ),
+            place: |x, h| (x, 0.0, h),
+            beam: |s| &s.glideslope,
+        },
     ];
-    for (name, caption, [us, vs], header, labels, place, beam) in maps {
+    for BeamMap {
+        name,
+        caption,
+        grid: [us, vs],
+        header,
+        labels,
+        place,
+        beam,
+    } in maps
+    {
         let (map, table) = signal_map(us, vs, &header, &labels, |u, v| {
             let (xf, yf, hf) = place(u, v);
             let s = ils.signals(at(xf, yf, hf), STILL, IlsNoiseSample::default());
@@ -299,6 +304,18 @@ fn signal_map(
         ..HeatMap::default()
     };
     (map, table)
+}
+
+/// One beam-current map: its file stem and caption, the grid (u, v) and the CSV header, the
+/// labels, the runway-frame point (xf, yf, hf) at a grid node and the beam it shows.
+struct BeamMap {
+    name: &'static str,
+    caption: &'static str,
+    grid: [Vec<f64>; 2],
+    header: [&'static str; 4],
+    labels: MapLabels,
+    place: fn(f64, f64) -> (f64, f64, f64),
+    beam: fn(&radionav::IlsSignals) -> &radionav::BeamSignal,
 }
 
 /// The title and axis labels of a signal map.
