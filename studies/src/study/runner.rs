@@ -186,19 +186,28 @@ fn locate_setting(e: StudyError, text: &str, file: &str) -> StudyError {
 
 /// The gain set a study flies, as the manifest and a shard's partial result record it: the
 /// `--gains` file's name if one is given, else the study file's `gains` (or its `gain_sets`,
-/// joined); none for a study that flies no gain set.
+/// joined), followed by the sets it analyses besides (`other_gains`); none for a study that
+/// flies no gain set.
 pub fn gain_set_of(def: &StudyDef, ctx: &StudyContext) -> Option<String> {
     let table: toml::Table = toml::from_str(&def.text).ok()?;
-    if let Some(sets) = table.get("gain_sets").and_then(|v| v.as_array()) {
-        let names: Vec<&str> = sets.iter().filter_map(|v| v.as_str()).collect();
-        return Some(names.join(", "));
+    let names = |key: &str| -> Option<Vec<String>> {
+        let sets = table.get(key)?.as_array()?;
+        Some(
+            sets.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect(),
+        )
+    };
+    if let Some(sets) = names("gain_sets") {
+        return Some(sets.join(", "));
     }
     let own = table.get("gains")?.as_str()?;
-    Some(
-        ctx.gains
-            .as_deref()
-            .map_or_else(|| own.to_string(), crate::kinds::gain_compare::set_name),
-    )
+    let flown = ctx
+        .gains
+        .as_deref()
+        .map_or_else(|| own.to_string(), crate::kinds::gain_compare::set_name);
+    let others = names("other_gains").unwrap_or_default();
+    Some([vec![flown], others].concat().join(", "))
 }
 
 pub(super) fn run_one(def: &StudyDef, context: &StudyContext, options: &RunOptions) -> StudyRecord {
