@@ -58,6 +58,7 @@ pub const REGISTRY: &[KindSpec] = &[
     kind!("turbulence-open-loop", turbulence_open_loop),
     kind!("wind-shear-descent", wind_shear_descent),
     kind!("autopilot-margins", autopilot::margins),
+    kind!("autopilot-clearance", autopilot::clearance),
     kind!("autopilot-step", autopilot::step),
     kind!("altitude-hold-turn", autopilot::turn),
     kind!("altitude-hold-gust", autopilot::altitude_hold_gust),

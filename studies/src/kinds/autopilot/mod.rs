@@ -53,6 +53,10 @@ macro_rules! flight_params {
 
 pub mod altitude_hold_gust;
 pub mod approach;
+pub mod clearance;
+pub mod clearance_criteria;
+pub mod clearance_report;
+pub mod clearance_search;
 pub mod heading;
 pub mod ils;
 pub mod margins;

@@ -1,0 +1,384 @@
+//! `autopilot-clearance`: where in the envelope a gain set is cleared. Over a grid of
+//! airspeed x altitude x flaps, every criterion of [`super::clearance_criteria`] (the linear
+//! stability and margins, the nonlinear flight criteria of every mode) as a signed margin,
+//! and a seeded worst-case search over the continuous box ([`super::clearance_search`]).
+//!
+//! It is a batch ([`crate::batch`]): one run per grid point (the level-flight criteria), one
+//! per grid airspeed (the criteria that do not depend on the altitude: GS+LOC linearized on
+//! the glide path, the calm and disturbed ILS approaches) and one per flight group's search,
+//! so it parallelises over `--jobs` and shards over `--shard K/N`, and the merge equals the
+//! whole run byte for byte.
+
+use super::clearance_criteria::{
+    CRITERIA, Condition, Env, GRID_HEADING_CHANGES_DEG, GRID_INTERCEPT_DEG, Group,
+};
+use super::clearance_search::{Found, SearchSettings, search};
+use super::load_gains;
+use crate::StudyError;
+use crate::base::{Call, StudyOutput};
+use crate::batch::{Batch, execute};
+use ::autopilot::envelope::Configuration;
+use atmosphere_turbulence::TurbulenceConfig;
+use radionav::Category;
+use serde::Deserialize;
+
+/// The `[disturbed]` table: the disturbed ILS approach's weather.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Disturbed {
+    /// Crosswind of the grid's disturbed approaches, from the right [m/s].
+    pub crosswind_mps: f64,
+    /// Facility category of the ILS steady-state errors.
+    pub ils_category: Category,
+    /// Turbulence.
+    pub turbulence: TurbulenceConfig,
+}
+
+crate::study_params! {
+    /// Parameters of an `autopilot-clearance` study.
+    pub struct Params {
+        /// Gain set judged.
+        #[serde(default = "super::default_gains")]
+        pub gains: String,
+        /// Grid airspeeds [m/s], increasing.
+        pub airspeeds_mps: Vec<f64>,
+        /// Grid altitudes [m], increasing.
+        pub altitudes_m: Vec<f64>,
+        /// Grid flap settings [deg].
+        pub flaps_deg: Vec<f64>,
+        /// The disturbed ILS approach.
+        pub disturbed: Disturbed,
+        /// The worst-case search.
+        pub search: SearchSettings
+    }
+}
+
+/// Non-finite numbers through JSON (which has none) as the strings `inf`, `-inf`, `NaN`, so
+/// a run's result survives the batch's JSON round trip exactly (a gain margin with no phase
+/// crossover is infinite).
+pub mod finite {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes a finite number as a number, else as text.
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_finite() {
+            s.serialize_f64(*x)
+        } else {
+            s.serialize_str(&x.to_string())
+        }
+    }
+
+    /// Reads a number, or `inf`, `-inf`, `NaN`.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Either {
+            Number(f64),
+            Text(String),
+        }
+        match Either::deserialize(d)? {
+            Either::Number(x) => Ok(x),
+            Either::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}
+
+/// Largest grid (points) a study file may ask for: bounds the cost before anything runs.
+const MAX_POINTS: usize = 2000;
+/// Largest search budget (flights).
+const MAX_SEARCH_EVALUATIONS: usize = 20000;
+
+/// The study: its parameters, gains and weather, and the seed.
+pub struct Clearance<'a> {
+    /// The parameters.
+    pub p: &'a Params,
+    /// Gains, weather and the kinds' runner.
+    pub env: Env<'a>,
+    /// The study seed.
+    pub seed: u64,
+}
+
+impl Clearance<'_> {
+    /// Grid points.
+    pub fn points(&self) -> usize {
+        let p = self.p;
+        p.airspeeds_mps.len() * p.altitudes_m.len() * p.flaps_deg.len()
+    }
+
+    /// (airspeed, altitude, flaps) indices of grid point `k`.
+    pub fn point(&self, k: usize) -> (usize, usize, usize) {
+        let (nv, nh) = (self.p.airspeeds_mps.len(), self.p.altitudes_m.len());
+        (k % nv, (k / nv) % nh, k / (nv * nh))
+    }
+
+    /// The grid condition at airspeed `v` and altitude `h`.
+    fn grid_condition(&self, v: f64, h: f64) -> Condition {
+        Condition {
+            airspeed_mps: v,
+            altitude_m: h,
+            heading_change_deg: GRID_HEADING_CHANGES_DEG[0],
+            intercept_deg: GRID_INTERCEPT_DEG,
+            crosswind_mps: self.p.disturbed.crosswind_mps,
+            seed: self.seed,
+        }
+    }
+
+    /// Measures `group` at each of `conditions`, keeping each criterion's least margin.
+    fn judge(
+        &self,
+        group: Group,
+        conditions: &[Condition],
+        configs: &[Configuration],
+    ) -> Vec<Found> {
+        let mut worst: Vec<Option<Found>> = vec![None; group.criteria().len()];
+        for c in conditions {
+            for (j, (k, m)) in group
+                .criteria()
+                .into_iter()
+                .zip(self.env.measure(group, c, configs))
+                .enumerate()
+            {
+                let f = Found {
+                    criterion: k,
+                    condition: *c,
+                    value: *m.as_ref().unwrap_or(&f64::NAN),
+                    failure: m.err(),
+                    evaluations: 1,
+                };
+                if worst[j].as_ref().is_none_or(|w| margin(&f) < margin(w)) {
+                    worst[j] = Some(f);
+                }
+            }
+        }
+        worst.into_iter().flatten().collect()
+    }
+}
+
+/// A found value's margin (a failed flight: -inf).
+pub fn margin(f: &Found) -> f64 {
+    if f.failure.is_some() {
+        f64::NEG_INFINITY
+    } else {
+        CRITERIA[f.criterion].margin(f.value)
+    }
+}
+
+impl Batch for Clearance<'_> {
+    type Run = Vec<Found>;
+
+    fn count(&self) -> usize {
+        self.points() + self.p.airspeeds_mps.len() + Group::ALL.len()
+    }
+
+    fn run(&self, index: usize) -> Result<Vec<Found>, StudyError> {
+        let p = self.p;
+        let (np, nv) = (self.points(), p.airspeeds_mps.len());
+        if index < np {
+            let (iv, ih, _) = self.point(index);
+            let c = self.grid_condition(p.airspeeds_mps[iv], p.altitudes_m[ih]);
+            let level: Vec<Configuration> = Configuration::ALL
+                .into_iter()
+                .filter(|&c| c != Configuration::GsLoc)
+                .collect();
+            let heading: Vec<Condition> = GRID_HEADING_CHANGES_DEG
+                .iter()
+                .map(|&d| Condition {
+                    heading_change_deg: d,
+                    ..c
+                })
+                .collect();
+            let mut out = self.judge(Group::Linear, &[c], &level);
+            for g in [
+                Group::PahStep,
+                Group::RahStep,
+                Group::AltitudeHoldTurn,
+                Group::AltitudeSelect,
+            ] {
+                out.extend(self.judge(g, &[c], &[]));
+            }
+            out.extend(self.judge(Group::HeadingSelect, &heading, &[]));
+            Ok(out)
+        } else if index < np + nv {
+            let c = self.grid_condition(p.airspeeds_mps[index - np], p.altitudes_m[0]);
+            let mut out = self.judge(Group::Linear, &[c], &[Configuration::GsLoc]);
+            out.extend(self.judge(Group::IlsCalm, &[c], &[]));
+            out.extend(self.judge(Group::IlsDisturbed, &[c], &[]));
+            Ok(out)
+        } else {
+            let group = Group::ALL[index - np - nv];
+            Ok(search(&self.env, &p.search, group, self.seed, index))
+        }
+    }
+
+    fn finish(&self, runs: Vec<Vec<Found>>) -> Result<StudyOutput, StudyError> {
+        let (np, nv) = (self.points(), self.p.airspeeds_mps.len());
+        // Each grid point's worst of its own run and its airspeed's.
+        let mut grid: Vec<Vec<Found>> = Vec::with_capacity(np);
+        for k in 0..np {
+            let (iv, _, _) = self.point(k);
+            let mut at: Vec<Option<Found>> = vec![None; CRITERIA.len()];
+            for f in runs[k].iter().chain(&runs[np + iv]) {
+                let slot = &mut at[f.criterion];
+                if slot.as_ref().is_none_or(|w| margin(f) < margin(w)) {
+                    *slot = Some(f.clone());
+                }
+            }
+            grid.push(at.into_iter().flatten().collect());
+        }
+        let searched: Vec<Found> = runs[np + nv..].iter().flatten().cloned().collect();
+        super::clearance_report::report(self, &grid, &searched)
+    }
+}
+
+/// Checks the study file's grid and search settings (one-line errors with the file, line and
+/// key) and the cost before anything is flown.
+fn validate(p: &Params, file: &str) -> Result<(), StudyError> {
+    let text = std::fs::read_to_string(file).unwrap_or_default();
+    let invalid = |key: &str, message: String| StudyError::Invalid {
+        context: crate::key_line(&text, key)
+            .map_or_else(|| file.to_string(), |l| format!("{file}:{l}")),
+        field: key.into(),
+        message,
+    };
+    let aero = &::autopilot::Scenario::level(45.0, 1000.0, 0.0)?
+        .aircraft
+        .data()
+        .aerodynamics
+        .clone();
+    let (vmin, vmax) = (aero.valid_airspeed_min_mps, aero.valid_airspeed_max_mps);
+    let list = |key: &str, v: &[f64], lo: f64, hi: f64, why: &str| {
+        if v.is_empty() {
+            return Err(invalid(
+                key,
+                "is empty: the grid needs at least one value".into(),
+            ));
+        }
+        if let Some(x) = v.iter().find(|x| !(**x >= lo && **x <= hi)) {
+            return Err(invalid(
+                key,
+                format!("value {x} is outside {lo}..{hi} ({why})"),
+            ));
+        }
+        if v.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(invalid(key, "must be strictly increasing".into()));
+        }
+        Ok(())
+    };
+    list(
+        "airspeeds_mps",
+        &p.airspeeds_mps,
+        vmin,
+        vmax,
+        "the aerodynamic model's validity",
+    )?;
+    list(
+        "altitudes_m",
+        &p.altitudes_m,
+        300.0,
+        3000.0,
+        "the envelope the gain sets are judged over",
+    )?;
+    list(
+        "flaps_deg",
+        &p.flaps_deg,
+        0.0,
+        0.0,
+        "only flaps up: `autopilot::envelope` trims every flight flaps up and no gain set has a flap schedule",
+    )?;
+    let points = p.airspeeds_mps.len() * p.altitudes_m.len() * p.flaps_deg.len();
+    if points > MAX_POINTS {
+        return Err(invalid(
+            "airspeeds_mps",
+            format!("the grid has {points} points, more than {MAX_POINTS}"),
+        ));
+    }
+    let s = &p.search;
+    let range = |key: &str, r: [f64; 2], lo: f64, hi: f64, why: &str| {
+        if !(r[0] >= lo && r[1] <= hi && r[0] < r[1]) {
+            return Err(invalid(
+                &format!("search.{key}"),
+                format!(
+                    "[{}, {}] must be an increasing range inside {lo}..{hi} ({why})",
+                    r[0], r[1]
+                ),
+            ));
+        }
+        Ok(())
+    };
+    range(
+        "airspeed_range_mps",
+        s.airspeed_range_mps,
+        vmin,
+        vmax,
+        "the aerodynamic model's validity",
+    )?;
+    range(
+        "altitude_range_m",
+        s.altitude_range_m,
+        300.0,
+        3000.0,
+        "the envelope",
+    )?;
+    range(
+        "heading_change_range_deg",
+        s.heading_change_range_deg,
+        0.0,
+        180.0,
+        "heading changes up to a half turn either way",
+    )?;
+    range(
+        "intercept_range_deg",
+        s.intercept_range_deg,
+        0.0,
+        90.0,
+        "an intercept towards the centreline",
+    )?;
+    let wind = |key: &str, w: f64, lo: f64| {
+        if !(w >= lo && w <= 15.0) {
+            return Err(invalid(
+                key,
+                format!(
+                    "{w} m/s is outside {lo}..15 m/s (the moderate-turbulence crosswinds the ILS studies fly)"
+                ),
+            ));
+        }
+        Ok(())
+    };
+    wind("search.crosswind_max_mps", s.crosswind_max_mps, 0.0)?;
+    wind("disturbed.crosswind_mps", p.disturbed.crosswind_mps, -15.0)?;
+    for (key, n) in [
+        ("search.starts", s.starts),
+        ("search.linear_starts", s.linear_starts),
+    ] {
+        if n == 0 {
+            return Err(invalid(key, "must be at least 1".into()));
+        }
+    }
+    if s.evaluations() > MAX_SEARCH_EVALUATIONS {
+        return Err(invalid(
+            "search.starts",
+            format!(
+                "the search would fly {} times, more than {MAX_SEARCH_EVALUATIONS}",
+                s.evaluations()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Runs the study.
+pub fn run(p: &Params, call: &Call) -> Result<StudyOutput, StudyError> {
+    let gains = load_gains(call.file, &p.gains, call.ctx)?;
+    validate(p, call.file)?;
+    let c = Clearance {
+        p,
+        env: Env {
+            gains: &gains,
+            turbulence: &p.disturbed.turbulence,
+            ils_category: p.disturbed.ils_category,
+            call,
+        },
+        seed: p.seed_in(call.ctx),
+    };
+    execute(&p.name, &c, call.ctx)
+}

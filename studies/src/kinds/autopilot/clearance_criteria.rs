@@ -1,0 +1,518 @@
+//! The criteria of `autopilot-clearance`, each a signed margin (positive = cleared), and the
+//! flights that measure them at one flight condition.
+//!
+//! The nonlinear criteria are `autopilot::envelope`'s flights (the design tool's and the
+//! envelope tests' numbers); the ILS criteria are the `ils-approach` kind's (calm: largest
+//! |GS| / |LOC| from 300 m to 60 m; disturbed: their 95th percentiles, the aircraft's
+//! deviation from the beams it flies); the linear ones are `autopilot::analyse_loops` at the
+//! configurations of `autopilot::envelope::linear_scenario`. Limits and sources:
+//!
+//! | criterion | limit | source |
+//! |---|---|---|
+//! | closed loop stable | largest Re(pole) <= 1e-3 1/s | `autopilot-margins` (the position states give exact zeros, the height-density mode +2e-4 1/s) |
+//! | gain margin | >= 6 dB at every actuator break | MIL-F-9490D 3.1.3.6.1 |
+//! | phase margin | >= 45 deg at every actuator break | MIL-F-9490D 3.1.3.6.1 |
+//! | PAH 5 deg step | overshoot <= 15 %, 2 % settling <= 10 s | issue 11 (Rauw 1993 Part II judges the loops by these steps) |
+//! | RAH 20 deg step | overshoot <= 15 %, settling <= 10 s, sideslip <= 2 deg | issue 11 |
+//! | heading select | overshoot <= 2 deg, bank <= 25 deg | MIL-F-9490D 3.1.3.5 (2.5 deg), the bank limit |
+//! | ALH 360 deg turn at 20 deg bank | altitude within 5 m | `altitude-hold-turn` (MIL-F-9490D 3.1.3.2 asks 18 m) |
+//! | ALS +150 m at 2.5 m/s | overshoot <= 10 m | `altitude-select` |
+//! | calm ILS | largest |GS| <= 35 uA, |LOC| <= 25 uA | `ils-approach` |
+//! | disturbed ILS | p95 |GS| <= 75 uA, |LOC| <= 35 uA | `ils-approach-disturbed` (FDC APILOT3) |
+
+use super::ils::{self, Statistic};
+use super::{approach::Approach, step};
+use super::{heading, select, turn};
+use crate::StudyError;
+use crate::base::{Call, Metric, StudyContext, StudyOutput};
+use ::autopilot::envelope::{
+    AttitudeLoop, Configuration, LinearPoints, STEP_DURATION_S, STEP_TIME_S, altitude_hold_turn,
+    altitude_select, attitude_step, heading_select, linear_scenario,
+};
+use ::autopilot::{G_MPS2, GainSet, analyse_loops};
+use atmosphere_turbulence::TurbulenceConfig;
+use radionav::Category;
+use serde::{Deserialize, Serialize};
+
+/// The flights (or the linear analysis) that measure one or more criteria.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Group {
+    /// Closed-loop poles and the margins at the actuators of every configuration.
+    Linear,
+    /// PAH 5 deg step.
+    PahStep,
+    /// RAH 20 deg step.
+    RahStep,
+    /// Heading select with ALH.
+    HeadingSelect,
+    /// ALH through a 360 deg turn at 20 deg bank.
+    AltitudeHoldTurn,
+    /// ALS +150 m at 2.5 m/s.
+    AltitudeSelect,
+    /// Calm-air ILS approach.
+    IlsCalm,
+    /// Disturbed ILS approach.
+    IlsDisturbed,
+}
+
+impl Group {
+    /// Every group, in the order of the search tasks.
+    pub const ALL: [Group; 8] = [
+        Group::Linear,
+        Group::PahStep,
+        Group::RahStep,
+        Group::HeadingSelect,
+        Group::AltitudeHoldTurn,
+        Group::AltitudeSelect,
+        Group::IlsCalm,
+        Group::IlsDisturbed,
+    ];
+
+    /// File-stem name (`heading-select`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Group::Linear => "linear",
+            Group::PahStep => "pah-step",
+            Group::RahStep => "rah-step",
+            Group::HeadingSelect => "heading-select",
+            Group::AltitudeHoldTurn => "altitude-hold-turn",
+            Group::AltitudeSelect => "altitude-select",
+            Group::IlsCalm => "ils-calm",
+            Group::IlsDisturbed => "ils-disturbed",
+        }
+    }
+
+    /// Indices into [`CRITERIA`] of this group's criteria.
+    pub fn criteria(self) -> Vec<usize> {
+        (0..CRITERIA.len())
+            .filter(|&k| CRITERIA[k].group == self)
+            .collect()
+    }
+}
+
+/// One criterion: a value measured by its group's flight and a limit.
+#[derive(Debug, Clone, Copy)]
+pub struct Criterion {
+    /// Metric stem (`pah_settling`); the margin's key is `<key>_margin_<unit>`.
+    pub key: &'static str,
+    /// Unit as written in keys (`s`, `deg`, `pct`, `ua`, `m`, `db`, `per_s`).
+    pub unit: &'static str,
+    /// What is measured, with its unit, for tables and panels.
+    pub label: &'static str,
+    /// The limit, in the criterion's unit.
+    pub limit: f64,
+    /// The value must be at least the limit (margins), else at most.
+    pub at_least: bool,
+    /// The flight that measures it.
+    pub group: Group,
+}
+
+impl Criterion {
+    /// The signed margin of `value`: limit - value (value - limit for an at-least
+    /// criterion); a NaN (not measured) is treated as a failure, -inf.
+    pub fn margin(&self, value: f64) -> f64 {
+        let m = if self.at_least {
+            value - self.limit
+        } else {
+            self.limit - value
+        };
+        if m.is_nan() { f64::NEG_INFINITY } else { m }
+    }
+
+    /// The margin's metric key (`pah_settling_margin_s`).
+    pub fn margin_key(&self) -> String {
+        format!("{}_margin_{}", self.key, self.unit)
+    }
+}
+
+/// Real parts above this count as unstable [1/s] (as `autopilot-margins`).
+pub const UNSTABLE_RE_PER_S: f64 = 1e-3;
+
+macro_rules! criterion {
+    ($key:literal, $unit:literal, $label:literal, $limit:expr, $at_least:expr, $group:ident) => {
+        Criterion {
+            key: $key,
+            unit: $unit,
+            label: $label,
+            limit: $limit,
+            at_least: $at_least,
+            group: Group::$group,
+        }
+    };
+}
+
+/// Every criterion of the clearance (limits and sources: the module documentation).
+pub const CRITERIA: [Criterion; 16] = [
+    criterion!(
+        "stability",
+        "per_s",
+        "largest Re(closed-loop pole) [1/s]",
+        UNSTABLE_RE_PER_S,
+        false,
+        Linear
+    ),
+    criterion!(
+        "gain_margin",
+        "db",
+        "least gain margin at the actuators [dB]",
+        6.0,
+        true,
+        Linear
+    ),
+    criterion!(
+        "phase_margin",
+        "deg",
+        "least phase margin at the actuators [deg]",
+        45.0,
+        true,
+        Linear
+    ),
+    criterion!(
+        "pah_overshoot",
+        "pct",
+        "PAH 5 deg step: overshoot [%]",
+        15.0,
+        false,
+        PahStep
+    ),
+    criterion!(
+        "pah_settling",
+        "s",
+        "PAH 5 deg step: 2 % settling [s]",
+        10.0,
+        false,
+        PahStep
+    ),
+    criterion!(
+        "rah_overshoot",
+        "pct",
+        "RAH 20 deg step: overshoot [%]",
+        15.0,
+        false,
+        RahStep
+    ),
+    criterion!(
+        "rah_settling",
+        "s",
+        "RAH 20 deg step: 2 % settling [s]",
+        10.0,
+        false,
+        RahStep
+    ),
+    criterion!(
+        "rah_sideslip",
+        "deg",
+        "RAH 20 deg step: sideslip [deg]",
+        2.0,
+        false,
+        RahStep
+    ),
+    criterion!(
+        "heading_overshoot",
+        "deg",
+        "heading select: overshoot [deg]",
+        2.0,
+        false,
+        HeadingSelect
+    ),
+    criterion!(
+        "heading_bank",
+        "deg",
+        "heading select: largest bank [deg]",
+        25.0,
+        false,
+        HeadingSelect
+    ),
+    criterion!(
+        "turn_altitude",
+        "m",
+        "ALH 360 deg turn at 20 deg: altitude error [m]",
+        5.0,
+        false,
+        AltitudeHoldTurn
+    ),
+    criterion!(
+        "als_overshoot",
+        "m",
+        "ALS +150 m at 2.5 m/s: overshoot [m]",
+        10.0,
+        false,
+        AltitudeSelect
+    ),
+    criterion!(
+        "ils_calm_gs",
+        "ua",
+        "calm ILS: largest |GS| 300-60 m [uA]",
+        35.0,
+        false,
+        IlsCalm
+    ),
+    criterion!(
+        "ils_calm_loc",
+        "ua",
+        "calm ILS: largest |LOC| 300-60 m [uA]",
+        25.0,
+        false,
+        IlsCalm
+    ),
+    criterion!(
+        "ils_disturbed_gs",
+        "ua",
+        "disturbed ILS: p95 |GS| 300-60 m [uA]",
+        75.0,
+        false,
+        IlsDisturbed
+    ),
+    criterion!(
+        "ils_disturbed_loc",
+        "ua",
+        "disturbed ILS: p95 |LOC| 300-60 m [uA]",
+        35.0,
+        false,
+        IlsDisturbed
+    ),
+];
+
+/// Where (and in what weather) a criterion is measured. A group reads only its own fields:
+/// the ILS groups fly FDC's runway (altitude unused), the heading select reads
+/// `heading_change_deg`, only the disturbed ILS the wind and the seed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Condition {
+    /// Airspeed [m/s].
+    pub airspeed_mps: f64,
+    /// Altitude [m].
+    pub altitude_m: f64,
+    /// Heading change of the heading select [deg].
+    pub heading_change_deg: f64,
+    /// Localizer intercept angle [deg]: positive from the left of the centreline, negative
+    /// from the right.
+    pub intercept_deg: f64,
+    /// Steady crosswind, positive from the right of the approach [m/s].
+    pub crosswind_mps: f64,
+    /// Seed of the turbulence, the ILS errors and the beam noise.
+    pub seed: u64,
+}
+
+/// The heading selects of a grid point: both ways round the bank-limited half turn, and a
+/// quarter turn (the design tool's).
+pub const GRID_HEADING_CHANGES_DEG: [f64; 3] = [179.0, -179.0, 90.0];
+/// The grid's localizer intercept: 30 deg from the left (the ILS studies').
+pub const GRID_INTERCEPT_DEG: f64 = 30.0;
+
+/// The approach of the ILS criteria: 13 km out, 1500 m to the side of the intercept, at
+/// 400 m in ALH (the ILS studies' start).
+fn approach(c: &Condition) -> Approach {
+    Approach {
+        airspeed_mps: c.airspeed_mps,
+        altitude_m: 400.0,
+        distance_m: 13000.0,
+        offset_m: 1500.0 * c.intercept_deg.signum(),
+        intercept_deg: c.intercept_deg,
+    }
+}
+
+/// What every measurement needs besides the condition.
+pub struct Env<'a> {
+    /// The gain set judged.
+    pub gains: &'a GainSet,
+    /// The disturbed approach's turbulence.
+    pub turbulence: &'a TurbulenceConfig,
+    /// The disturbed approach's ILS category (steady-state errors).
+    pub ils_category: Category,
+    /// The study file (errors) and the runner of the kinds the time histories come from.
+    pub call: &'a Call<'a>,
+}
+
+/// A value measured by a group's flight, or why the flight failed (it left the model's
+/// validity, did not couple, ...): a failure does not clear the criterion.
+pub type Measured = Result<f64, String>;
+
+impl Env<'_> {
+    /// Runs a closed-loop kind with this gain set (its own `--seed` override cleared).
+    fn kind<P>(
+        &self,
+        run: fn(&P, &Call) -> Result<StudyOutput, StudyError>,
+        p: &P,
+    ) -> Result<StudyOutput, StudyError> {
+        let ctx = StudyContext {
+            gain_set: Some(self.gains.clone()),
+            ..StudyContext::default()
+        };
+        run(
+            p,
+            &Call {
+                file: self.call.file,
+                ctx: &ctx,
+                runner: self.call.runner,
+            },
+        )
+    }
+
+    /// The `ils-approach` parameters of the calm or disturbed approach at `c`.
+    fn ils_params(&self, c: &Condition, disturbed: bool) -> ils::Params {
+        ils::Params {
+            name: "autopilot-clearance".into(),
+            title: String::new(),
+            kind: "ils-approach".into(),
+            order: 0,
+            description: String::new(),
+            seed: Some(c.seed),
+            gains: self.gains.name.clone(),
+            approach: approach(c),
+            stop_height_m: 60.0,
+            segment_top_m: 300.0,
+            statistic: if disturbed {
+                Statistic::P95
+            } else {
+                Statistic::Max
+            },
+            gs_limit_ua: CRITERIA[if disturbed { 14 } else { 12 }].limit,
+            loc_limit_ua: CRITERIA[if disturbed { 15 } else { 13 }].limit,
+            crosswind_mps: if disturbed { c.crosswind_mps } else { 0.0 },
+            turbulence: disturbed.then(|| self.turbulence.clone()),
+            ils_errors: disturbed.then_some(self.ils_category),
+            ils_noise: disturbed,
+        }
+    }
+
+    /// The values of `group`'s criteria (in [`Group::criteria`] order) at `c`; the linear
+    /// group analyses `configurations`.
+    pub fn measure(
+        &self,
+        group: Group,
+        c: &Condition,
+        configurations: &[Configuration],
+    ) -> Vec<Measured> {
+        let n = group.criteria().len();
+        let g = self.gains;
+        let (v, h) = (c.airspeed_mps, c.altitude_m);
+        let values: Result<Vec<f64>, StudyError> = (|| {
+            Ok(match group {
+                Group::Linear => linear(g, v, h, configurations)?,
+                Group::PahStep => {
+                    let r = attitude_step(g, AttitudeLoop::Pah, v, h, 5.0)?;
+                    vec![r.overshoot_pct, r.settling_time_s]
+                }
+                Group::RahStep => {
+                    let r = attitude_step(g, AttitudeLoop::Rah, v, h, 20.0)?;
+                    vec![r.overshoot_pct, r.settling_time_s, r.sideslip_max_deg]
+                }
+                Group::HeadingSelect => {
+                    let r = heading_select(g, v, h, c.heading_change_deg)?;
+                    vec![r.overshoot_deg, r.bank_max_deg]
+                }
+                Group::AltitudeHoldTurn => vec![altitude_hold_turn(g, v, h, 20.0, false)?],
+                Group::AltitudeSelect => vec![altitude_select(g, v, h, 2.5, 150.0)?.0],
+                Group::IlsCalm | Group::IlsDisturbed => {
+                    let disturbed = group == Group::IlsDisturbed;
+                    let out = self.kind(ils::run, &self.ils_params(c, disturbed))?;
+                    let stat = if disturbed { "p95" } else { "max" };
+                    ["gs", "loc"]
+                        .iter()
+                        .map(
+                            |b| match out.metrics.get(&format!("{b}_deviation_{stat}_ua")) {
+                                Some(Metric::Number(x)) => *x,
+                                _ => f64::NAN,
+                            },
+                        )
+                        .collect()
+                }
+            })
+        })();
+        match values {
+            Ok(v) => v.into_iter().map(Ok).collect(),
+            Err(e) => vec![Err(e.to_string()); n],
+        }
+    }
+
+    /// The time history of `group`'s flight at `c`, flown by the study kind of that mode
+    /// with the criterion's flight settings: its figures and tables (none for the linear
+    /// group).
+    pub fn time_history(&self, group: Group, c: &Condition) -> Result<StudyOutput, StudyError> {
+        let name = |kind: &str| (format!("worst {}", group.name()), kind.to_string());
+        let g = self.gains.name.clone();
+        let (v, h) = (c.airspeed_mps, c.altitude_m);
+        macro_rules! params {
+            ($module:ident, $kind:literal, $period:expr, { $($field:ident : $value:expr),* $(,)? }) => {{
+                let (title, kind) = name($kind);
+                $module::Params {
+                    name: "autopilot-clearance".into(), title, kind, order: 0,
+                    description: String::new(), seed: None, gains: g.clone(),
+                    airspeed_mps: v, altitude_m: h, record_period_s: $period,
+                    $($field: $value),*
+                }
+            }};
+        }
+        let steps = |rah: bool| {
+            params!(step, "autopilot-step", 0.04, {
+                attitude_loop: if rah { step::AttitudeLoop::Rah } else { step::AttitudeLoop::Pah },
+                other_airspeeds_mps: Vec::new(),
+                step_deg: if rah { 20.0 } else { 5.0 },
+                step_time_s: STEP_TIME_S,
+                duration_s: STEP_DURATION_S,
+                overshoot_max_pct: 15.0,
+                settling_time_max_s: 10.0,
+                sideslip_max_deg: 2.0,
+            })
+        };
+        match group {
+            Group::Linear => Ok(StudyOutput::default()),
+            Group::PahStep => self.kind(step::run, &steps(false)),
+            Group::RahStep => self.kind(step::run, &steps(true)),
+            Group::HeadingSelect => {
+                // `autopilot::envelope::heading_select`'s record: the turn at the bank limit,
+                // the roll-in/out and 50 s to settle.
+                let l = &self.gains.limits;
+                let rate = G_MPS2 * (l.bank_max_rad - l.bank_margin_rad).tan() / v;
+                let p = params!(heading, "heading-select", 0.1, {
+                    heading_change_deg: c.heading_change_deg,
+                    start_s: 5.0,
+                    duration_s: 5.0 + c.heading_change_deg.to_radians().abs() / rate + 50.0,
+                    overshoot_limit_deg: 2.0,
+                });
+                self.kind(heading::run, &p)
+            }
+            Group::AltitudeHoldTurn => {
+                let p = params!(turn, "altitude-hold-turn", 0.1, {
+                    bank_deg: 20.0, turn_deg: 360.0, roll_in_s: 5.0, after_s: 30.0,
+                    altitude_error_limit_m: 5.0,
+                });
+                self.kind(turn::run, &p)
+            }
+            Group::AltitudeSelect => {
+                let p = params!(select, "altitude-select", 0.1, {
+                    climb_rate_mps: 2.5, altitude_change_m: 150.0, start_s: 5.0,
+                    duration_s: 5.0 + 150.0 / 2.5 + 60.0, climb_power: true,
+                    overshoot_limit_m: 10.0,
+                });
+                self.kind(select::run, &p)
+            }
+            Group::IlsCalm | Group::IlsDisturbed => {
+                self.kind(ils::run, &self.ils_params(c, group == Group::IlsDisturbed))
+            }
+        }
+    }
+}
+
+/// Largest Re(pole) [1/s], least gain margin [dB] and least phase margin [deg] over the
+/// `configurations` linearized at `v`, `h` and their actuator breaks.
+fn linear(
+    gains: &GainSet,
+    v: f64,
+    h: f64,
+    configurations: &[Configuration],
+) -> Result<Vec<f64>, StudyError> {
+    let (mut re, mut gm, mut pm) = (f64::NEG_INFINITY, f64::INFINITY, f64::INFINITY);
+    for &c in configurations {
+        let s = linear_scenario(c, v, h, &LinearPoints::default())?;
+        let ap = s.autopilot(gains.clone());
+        let an = analyse_loops(&s.aircraft, &s.x0, &s.u0, &ap, &s.actuators, &s.nav)?;
+        re = an.poles.iter().map(|z| z.re).fold(re, f64::max);
+        for m in &an.margins {
+            gm = gm.min(m.gain_margin_db);
+            pm = pm.min(m.phase_margin_deg);
+        }
+    }
+    Ok(vec![re, gm, pm])
+}

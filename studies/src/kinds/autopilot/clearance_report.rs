@@ -1,0 +1,339 @@
+//! The report of `autopilot-clearance`: the margins of every grid point (table, clearance
+//! map, margin panels), the worst cases (grid and search: table, figure, time histories) and
+//! the metrics (`points_total`, `points_cleared`, `worst_<criterion>_margin_<unit>`,
+//! `criteria_met`).
+
+use super::clearance::{Clearance, margin};
+use super::clearance_criteria::{CRITERIA, Condition, Group};
+use super::clearance_search::Found;
+use crate::StudyError;
+use crate::base::{FigureSpec, StudyOutput};
+use crate::figure::{Figure, HeatMap, Panel, Series};
+use crate::output::Table;
+
+/// Where a condition is, in the terms of its group.
+fn place(group: Group, c: &Condition) -> String {
+    let side = |i: f64| {
+        format!(
+            "intercept {:.1} deg from the {}",
+            i.abs(),
+            if i >= 0.0 { "left" } else { "right" }
+        )
+    };
+    match group {
+        Group::IlsCalm => format!("{:.2} m/s, {}", c.airspeed_mps, side(c.intercept_deg)),
+        Group::IlsDisturbed => format!(
+            "{:.2} m/s, {}, crosswind {:+.2} m/s, seed {}",
+            c.airspeed_mps,
+            side(c.intercept_deg),
+            c.crosswind_mps,
+            c.seed
+        ),
+        Group::HeadingSelect => format!(
+            "{:.2} m/s, {:.0} m, select {:+.1} deg",
+            c.airspeed_mps, c.altitude_m, c.heading_change_deg
+        ),
+        _ => format!("{:.2} m/s, {:.0} m", c.airspeed_mps, c.altitude_m),
+    }
+}
+
+/// A margin for a table: the number, or why the flight failed.
+fn shown(f: &Found) -> String {
+    match &f.failure {
+        Some(e) => format!("**flight failed**: {e}"),
+        None if margin(f) < 0.0 => format!("**{:+.3}**", margin(f)),
+        None => format!("{:+.3}", margin(f)),
+    }
+}
+
+/// The least margin of `found` for each criterion (None where not measured).
+fn least(found: &[Found]) -> Vec<Option<&Found>> {
+    let mut at: Vec<Option<&Found>> = vec![None; CRITERIA.len()];
+    for f in found {
+        if at[f.criterion].is_none_or(|w| margin(f) < margin(w)) {
+            at[f.criterion] = Some(f);
+        }
+    }
+    at
+}
+
+/// Margin relative to the limit's size (for comparing criteria on one axis).
+fn relative(f: &Found) -> f64 {
+    margin(f) / CRITERIA[f.criterion].limit.abs()
+}
+
+/// The report from every grid point's margins (`grid[point]`, one [`Found`] per criterion)
+/// and the search's worst cases.
+pub fn report(
+    c: &Clearance,
+    grid: &[Vec<Found>],
+    searched: &[Found],
+) -> Result<StudyOutput, StudyError> {
+    let p = c.p;
+    let mut out = StudyOutput::default();
+    let gain_set = &c.env.gains.name;
+    // The grid: table, clearance map and margins per criterion.
+    let mut header = vec![
+        "airspeed_mps".to_string(),
+        "altitude_m".into(),
+        "flaps_deg".into(),
+    ];
+    header.extend(CRITERIA.iter().map(|k| k.margin_key()));
+    header.extend(["criteria_failed".into(), "cleared".into()]);
+    let mut table = Table::new(&header);
+    let (nv, nh) = (p.airspeeds_mps.len(), p.altitudes_m.len());
+    let mut failed_map = vec![vec![f64::NAN; nv]; nh];
+    let mut cleared = 0;
+    let mut failing: Vec<Vec<String>> = vec![Vec::new(); CRITERIA.len()];
+    for (k, at) in grid.iter().enumerate() {
+        let (iv, ih, ifl) = c.point(k);
+        let (v, h, fl) = (p.airspeeds_mps[iv], p.altitudes_m[ih], p.flaps_deg[ifl]);
+        let mut row = vec![v, h, fl];
+        let mut n_failed = 0;
+        for f in at {
+            row.push(margin(f));
+            if margin(f) < 0.0 || margin(f).is_nan() {
+                n_failed += 1;
+                failing[f.criterion].push(format!("{v:.0}/{h:.0}"));
+            }
+        }
+        cleared += usize::from(n_failed == 0);
+        row.extend([n_failed as f64, f64::from(u8::from(n_failed == 0))]);
+        table.push(row);
+        if ifl == 0 {
+            failed_map[ih][iv] = n_failed as f64;
+        }
+    }
+    let all_points = grid.concat();
+    let worst_grid: Vec<Option<Found>> =
+        least(&all_points).into_iter().map(|f| f.cloned()).collect();
+    let worst_search = least(searched);
+    let n_failed_max = failed_map.iter().flatten().fold(1.0_f64, |a, b| a.max(*b));
+    out.heat(
+        "clearance-map",
+        &format!(
+            "Criteria failed at each grid point (flaps {} deg), gain set {gain_set}: 0 = every one of the {} criteria cleared. The margins behind it are in the data table.",
+            p.flaps_deg[0],
+            CRITERIA.len()
+        ),
+        HeatMap {
+            title: format!("Clearance map, gain set {gain_set}: criteria failed (0 = cleared)"),
+            x_label: "airspeed [m/s]".into(),
+            y_label: "altitude [m]".into(),
+            colorbar_label: "criteria failed".into(),
+            x: p.airspeeds_mps.clone(),
+            y: p.altitudes_m.clone(),
+            values: failed_map,
+            value_range: Some((0.0, n_failed_max)),
+            ..HeatMap::default()
+        },
+        table,
+    );
+    for (half, range) in [(1, 0..8), (2, 8..CRITERIA.len())] {
+        let mut panels = Vec::new();
+        let mut data = Table::new(&["criterion_index", "airspeed_mps", "altitude_m", "margin"]);
+        for k in range {
+            let cr = &CRITERIA[k];
+            let mut panel = Panel::new(
+                cr.label,
+                "airspeed [m/s]",
+                format!(
+                    "margin to {} [{}]",
+                    cr.limit,
+                    cr.unit.replace("per_s", "1/s")
+                ),
+            );
+            for (ih, h) in p.altitudes_m.iter().enumerate() {
+                let (mut x, mut y) = (Vec::new(), Vec::new());
+                for (pt, at) in grid.iter().enumerate() {
+                    let (iv, jh, ifl) = c.point(pt);
+                    if jh == ih && ifl == 0 {
+                        let m = at
+                            .iter()
+                            .find(|f| f.criterion == k)
+                            .map_or(f64::NAN, margin);
+                        x.push(p.airspeeds_mps[iv]);
+                        y.push(m);
+                        data.push(vec![k as f64, p.airspeeds_mps[iv], *h, m]);
+                    }
+                }
+                panel
+                    .series
+                    .push(Series::line(format!("{h:.0} m"), x, y).with_color(ih));
+            }
+            if let Some(f) = worst_search[k] {
+                panel.series.push(
+                    Series::markers(
+                        "search's worst",
+                        vec![f.condition.airspeed_mps],
+                        vec![margin(f)],
+                    )
+                    .with_color(6),
+                );
+            }
+            panel.hlines = vec![(0.0, "limit".into())];
+            panels.push(panel);
+        }
+        out.plot(
+            &format!("margins-{half}"),
+            &format!("Signed margin to each criterion's limit over the grid (positive = cleared, below the dashed line = failed), one line per altitude, and the least margin the worst-case search found (marker); gain set {gain_set}. A failed flight has no point."),
+            Figure::new(format!("Clearance margins ({half} of 2), gain set {gain_set}"), panels),
+            data,
+        );
+    }
+    // Metrics.
+    let total = grid.len();
+    out.metric("points_total", total as f64);
+    out.metric("points_cleared", cleared as f64);
+    let mut violations = 0;
+    let mut evaluations = 0;
+    for (k, cr) in CRITERIA.iter().enumerate() {
+        let key = cr.margin_key();
+        let g = worst_grid[k].as_ref().map_or(f64::NAN, margin);
+        let s = worst_search[k].map_or(f64::NAN, margin);
+        out.metric(format!("grid_worst_{key}"), g);
+        out.metric(format!("search_worst_{key}"), s);
+        out.metric(format!("worst_{key}"), g.min(s));
+        violations += usize::from(!(s >= 0.0));
+        evaluations += worst_search[k].map_or(0, |f| f.evaluations);
+    }
+    out.metric("search_violations", violations as f64);
+    out.metric("search_flights", p.search.evaluations() as f64);
+    let met = cleared == total && violations == 0;
+    out.flag("criteria_met", met);
+    out.headline = Some("points_cleared".into());
+    // Notes: the verdict, the criteria, where they fail.
+    let mut note = format!(
+        "Gain set `{gain_set}`: cleared at **{cleared} of {total}** grid points; the worst-case search ({} flights, {evaluations} counted per criterion, seed {}) found {violations} of {} criteria violated somewhere in the box. Criteria met: {}.\n\n| criterion | limit | least margin on the grid (where) | least margin found by the search (where) |\n|---|---|---|---|\n",
+        p.search.evaluations(),
+        c.seed,
+        CRITERIA.len(),
+        if met { "yes" } else { "**no**" }
+    );
+    for (k, cr) in CRITERIA.iter().enumerate() {
+        let cell = |f: Option<&Found>| {
+            f.map_or("-".into(), |f| {
+                format!("{} ({})", shown(f), place(cr.group, &f.condition))
+            })
+        };
+        note.push_str(&format!(
+            "| {} | {} {} | {} | {} |\n",
+            cr.label,
+            if cr.at_least { ">=" } else { "<=" },
+            cr.limit,
+            cell(worst_grid[k].as_ref()),
+            cell(worst_search[k])
+        ));
+    }
+    out.notes.push(note);
+    let mut fails = String::from("Grid points (airspeed/altitude) where each criterion fails:\n\n");
+    for (k, pts) in failing.iter().enumerate() {
+        if !pts.is_empty() {
+            fails.push_str(&format!("- {}: {}\n", CRITERIA[k].label, pts.join(", ")));
+        }
+    }
+    if failing.iter().all(Vec::is_empty) {
+        fails.push_str("- none\n");
+    }
+    out.notes.push(fails);
+    // The worst cases: table, figure and time histories.
+    let mut worst = Table::new(&[
+        "criterion_index",
+        "grid_margin",
+        "search_margin",
+        "search_airspeed_mps",
+        "search_altitude_m",
+        "search_heading_change_deg",
+        "search_intercept_deg",
+        "search_crosswind_mps",
+    ]);
+    let (mut gx, mut gy, mut sx, mut sy) = (vec![], vec![], vec![], vec![]);
+    let mut map = Panel::new(
+        "where the search's worst cases lie (level-flight criteria)",
+        "airspeed [m/s]",
+        "altitude [m]",
+    );
+    for (k, cr) in CRITERIA.iter().enumerate() {
+        let g = worst_grid[k].as_ref();
+        let s = worst_search[k];
+        let c0 = s.map(|f| f.condition);
+        worst.push(vec![
+            k as f64,
+            g.map_or(f64::NAN, margin),
+            s.map_or(f64::NAN, margin),
+            c0.map_or(f64::NAN, |c| c.airspeed_mps),
+            c0.map_or(f64::NAN, |c| c.altitude_m),
+            c0.map_or(f64::NAN, |c| c.heading_change_deg),
+            c0.map_or(f64::NAN, |c| c.intercept_deg),
+            c0.map_or(f64::NAN, |c| c.crosswind_mps),
+        ]);
+        gx.push(k as f64 + 1.0);
+        gy.push(g.map_or(f64::NAN, relative));
+        sx.push(k as f64 + 1.0);
+        sy.push(s.map_or(f64::NAN, relative));
+        if let (Some(c0), false) = (c0, matches!(cr.group, Group::IlsCalm | Group::IlsDisturbed)) {
+            map.series.push(
+                Series::markers(cr.key, vec![c0.airspeed_mps], vec![c0.altitude_m]).with_color(k),
+            );
+        }
+    }
+    let mut rel = Panel::new(
+        "least margin / |limit| per criterion (1-16: rows of the criteria table)",
+        "criterion",
+        "margin / |limit|",
+    );
+    rel.series
+        .push(Series::markers("grid", gx, gy).with_color(0));
+    rel.series
+        .push(Series::markers("search", sx, sy).with_color(5));
+    rel.hlines = vec![(0.0, "limit".into())];
+    out.plot(
+        "worst-cases",
+        &format!("The least margin of each criterion on the grid and found by the worst-case search, relative to the limit (below 0 = violated; criteria numbered as in the criteria table), and where in the airspeed-altitude box the search's worst cases lie; gain set {gain_set}. A failed flight has no point."),
+        Figure::new(format!("Worst cases, gain set {gain_set}"), vec![rel, map]),
+        worst,
+    );
+    time_histories(c, &mut out, &worst_grid, &worst_search);
+    Ok(out)
+}
+
+/// For each flight group, the time history of its worst case (the least relative margin of
+/// its criteria on the grid or in the search), from the mode's study kind.
+fn time_histories(
+    c: &Clearance,
+    out: &mut StudyOutput,
+    worst_grid: &[Option<Found>],
+    worst_search: &[Option<&Found>],
+) {
+    for group in Group::ALL.into_iter().filter(|&g| g != Group::Linear) {
+        let candidates = group.criteria().into_iter().flat_map(|k| {
+            [worst_grid[k].as_ref(), worst_search[k]]
+                .into_iter()
+                .flatten()
+        });
+        let Some(f) = candidates.min_by(|a, b| relative(a).total_cmp(&relative(b))) else {
+            continue;
+        };
+        let cr = &CRITERIA[f.criterion];
+        let at = place(group, &f.condition);
+        match c.env.time_history(group, &f.condition) {
+            Ok(h) => {
+                for ((stem, caption, fig), (_, data)) in h.figures.into_iter().zip(h.tables) {
+                    let stem = format!("worst-{}-{stem}", group.name());
+                    let caption = format!(
+                        "Worst case of \"{}\" (margin {}): {at}, flown by the mode's study kind. {caption}",
+                        cr.label,
+                        shown(f)
+                    );
+                    if let FigureSpec::Plot(fig) = fig {
+                        out.plot(&stem, &caption, fig, data);
+                    }
+                }
+            }
+            Err(e) => out.notes.push(format!(
+                "The worst case of \"{}\" ({at}) has no time history: {e}",
+                cr.label
+            )),
+        }
+    }
+}

@@ -1,0 +1,288 @@
+//! The worst-case search of `autopilot-clearance`: for each flight group, a seeded Latin
+//! hypercube of starts over the group's continuous box (McKay, Beckman & Conover,
+//! Technometrics 21, 1979), shared by the group's criteria, then for each criterion a bounded
+//! compass (pattern) search from its worst start (Kolda, Lewis & Torczon, SIAM Review 45,
+//! 2003, section 3: poll +-step along each axis, move to the first improvement, halve the step
+//! when none improves) that minimises the criterion's margin.
+//!
+//! The box is the unit cube mapped onto each group's dimensions: airspeed and altitude for
+//! the level-flight groups, the heading change too for the heading select, and for the ILS
+//! groups the airspeed, the side of the localizer intercept and its angle; the disturbed ILS
+//! adds the crosswind and draws one disturbance seed (turbulence, ILS errors, beam noise) per
+//! start, which the pattern search keeps. Every draw comes from the study seed and the
+//! group's task index ([`crate::kinds::seeds`]), so a search is the same on any thread or
+//! shard count.
+
+use super::clearance_criteria::{CRITERIA, Condition, Env, Group, Measured};
+use crate::kinds::seeds::{RunSeeds, splitmix64};
+use ::autopilot::envelope::Configuration;
+use serde::Deserialize;
+
+/// The `[search]` table: the box and the evaluation budget.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchSettings {
+    /// Airspeed range [m/s].
+    pub airspeed_range_mps: [f64; 2],
+    /// Altitude range [m].
+    pub altitude_range_m: [f64; 2],
+    /// Heading-select change range [deg] (either sign).
+    pub heading_change_range_deg: [f64; 2],
+    /// Localizer intercept angle range [deg], approached from either side.
+    pub intercept_range_deg: [f64; 2],
+    /// Largest crosswind of the disturbed ILS, from either side [m/s].
+    pub crosswind_max_mps: f64,
+    /// Latin-hypercube starts per flight group.
+    pub starts: usize,
+    /// Pattern-search evaluations per criterion after the starts.
+    pub refinements: usize,
+    /// Starts of the linear group (each evaluation linearizes every configuration).
+    pub linear_starts: usize,
+    /// Pattern-search evaluations per linear criterion.
+    pub linear_refinements: usize,
+}
+
+impl SearchSettings {
+    /// (starts, refinements) of `group`.
+    pub fn budget(&self, group: Group) -> (usize, usize) {
+        if group == Group::Linear {
+            (self.linear_starts, self.linear_refinements)
+        } else {
+            (self.starts, self.refinements)
+        }
+    }
+
+    /// Flights of the whole search.
+    pub fn evaluations(&self) -> usize {
+        Group::ALL
+            .iter()
+            .map(|&g| {
+                let (s, r) = self.budget(g);
+                s + r * g.criteria().len()
+            })
+            .sum()
+    }
+
+    /// The condition at unit-cube point `u` of `group`'s box, with disturbance seed `seed`.
+    pub fn condition(&self, group: Group, u: &[f64], seed: u64) -> Condition {
+        let lerp = |r: [f64; 2], x: f64| r[0] + x * (r[1] - r[0]);
+        let v = lerp(self.airspeed_range_mps, u[0]);
+        let mut c = Condition {
+            airspeed_mps: v,
+            altitude_m: self.altitude_range_m[0],
+            heading_change_deg: 0.0,
+            intercept_deg: 0.0,
+            crosswind_mps: 0.0,
+            seed,
+        };
+        match group {
+            Group::IlsCalm | Group::IlsDisturbed => {
+                let side = if u[1] < 0.5 { 1.0 } else { -1.0 };
+                c.intercept_deg = side * lerp(self.intercept_range_deg, u[2]);
+                if group == Group::IlsDisturbed {
+                    c.crosswind_mps = self.crosswind_max_mps * (2.0 * u[3] - 1.0);
+                }
+            }
+            _ => {
+                c.altitude_m = lerp(self.altitude_range_m, u[1]);
+                if group == Group::HeadingSelect {
+                    // u[2] in [0, 0.5) turns left, [0.5, 1] right, the size across each half.
+                    let (sign, x) = if u[2] < 0.5 {
+                        (-1.0, 1.0 - 2.0 * u[2])
+                    } else {
+                        (1.0, 2.0 * u[2] - 1.0)
+                    };
+                    c.heading_change_deg = sign * lerp(self.heading_change_range_deg, x);
+                }
+            }
+        }
+        c
+    }
+}
+
+/// Dimensions of `group`'s box.
+pub fn dimensions(group: Group) -> usize {
+    match group {
+        Group::HeadingSelect | Group::IlsCalm => 3,
+        Group::IlsDisturbed => 4,
+        _ => 2,
+    }
+}
+
+/// A stream of uniform draws in [0, 1) and seeds from one seed (SplitMix64).
+struct Draws(u64);
+
+impl Draws {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        splitmix64(self.0)
+    }
+    fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `n` Latin-hypercube points in the unit cube of `d` dimensions: each axis cut into `n`
+/// equal strata, one point per stratum, strata paired across axes by random permutations.
+fn latin_hypercube(n: usize, d: usize, draws: &mut Draws) -> Vec<Vec<f64>> {
+    let mut points = vec![vec![0.0; d]; n];
+    for axis in 0..d {
+        let mut strata: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            let j = (draws.next_u64() % (i as u64 + 1)) as usize;
+            strata.swap(i, j);
+        }
+        for (p, s) in points.iter_mut().zip(strata) {
+            p[axis] = (s as f64 + draws.uniform()) / n as f64;
+        }
+    }
+    points
+}
+
+/// Smallest step of the pattern search (in the unit cube).
+const STEP_MIN: f64 = 1.0 / 256.0;
+/// First step of the pattern search: a quarter of the box.
+const STEP_START: f64 = 0.25;
+
+/// Minimises `f` over the unit cube from `(x, fx)` with at most `budget` evaluations: compass
+/// search (poll +-step along each axis in turn, clamped to the box; take the first
+/// improvement; halve the step when none improves). Returns the best point, its value and
+/// the evaluations used.
+pub fn pattern_search(
+    f: &mut dyn FnMut(&[f64]) -> f64,
+    mut x: Vec<f64>,
+    mut fx: f64,
+    budget: usize,
+) -> (Vec<f64>, f64, usize) {
+    let mut step = STEP_START;
+    let mut used = 0;
+    while used < budget && step >= STEP_MIN {
+        let mut improved = false;
+        'poll: for axis in 0..x.len() {
+            for dir in [1.0, -1.0] {
+                let mut y = x.clone();
+                y[axis] = (y[axis] + dir * step).clamp(0.0, 1.0);
+                if y[axis] == x[axis] {
+                    continue;
+                }
+                if used == budget {
+                    break 'poll;
+                }
+                let fy = f(&y);
+                used += 1;
+                if fy < fx {
+                    (x, fx, improved) = (y, fy, true);
+                    break 'poll;
+                }
+            }
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    (x, fx, used)
+}
+
+/// The worst case found for one criterion.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
+pub struct Found {
+    /// Index into [`CRITERIA`].
+    pub criterion: usize,
+    /// Where.
+    pub condition: Condition,
+    /// The criterion's value there (NaN-free; a failed flight is `failure`).
+    #[serde(with = "super::clearance::finite")]
+    pub value: f64,
+    /// Why the flight failed, if it did.
+    pub failure: Option<String>,
+    /// Flights spent on this criterion (its share of the starts included).
+    pub evaluations: usize,
+}
+
+/// A measured value's margin for criterion `k` (a failed flight: -inf).
+fn margin(k: usize, m: &Measured) -> f64 {
+    m.as_ref()
+        .map_or(f64::NEG_INFINITY, |v| CRITERIA[k].margin(*v))
+}
+
+/// Searches `group`'s box for the least margin of each of its criteria; `task` (the batch
+/// index) and `seed` (the study's) seed the draws.
+pub fn search(env: &Env, s: &SearchSettings, group: Group, seed: u64, task: usize) -> Vec<Found> {
+    let criteria = group.criteria();
+    let (starts, refinements) = s.budget(group);
+    let mut draws = Draws(RunSeeds::new(seed, task).stream(0));
+    let points = latin_hypercube(starts.max(1), dimensions(group), &mut draws);
+    let seeds: Vec<u64> = points.iter().map(|_| draws.next_u64()).collect();
+    let measure = |u: &[f64], seed: u64| {
+        let c = s.condition(group, u, seed);
+        (c, env.measure(group, &c, &Configuration::ALL))
+    };
+    let started: Vec<_> = points
+        .iter()
+        .zip(&seeds)
+        .map(|(u, &sd)| measure(u, sd))
+        .collect();
+    criteria
+        .iter()
+        .enumerate()
+        .map(|(j, &k)| {
+            let best = (0..started.len())
+                .min_by(|&a, &b| {
+                    margin(k, &started[a].1[j]).total_cmp(&margin(k, &started[b].1[j]))
+                })
+                .unwrap_or(0);
+            let sd = seeds[best];
+            let mut last = started[best].clone();
+            let mut f = |u: &[f64]| {
+                let r = measure(u, sd);
+                let m = margin(k, &r.1[j]);
+                if m < margin(k, &last.1[j]) {
+                    last = r;
+                }
+                m
+            };
+            let f0 = margin(k, &started[best].1[j]);
+            let (_, _, used) = pattern_search(&mut f, points[best].clone(), f0, refinements);
+            let (condition, values) = last;
+            Found {
+                criterion: k,
+                condition,
+                value: values[j].clone().unwrap_or(f64::NAN),
+                failure: values[j].clone().err(),
+                evaluations: used + starts.max(1),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Compass search finds the minimum of a convex quadratic inside the box, and stops on
+    /// the box's face when the minimum lies outside it (the analytic answers).
+    #[test]
+    fn pattern_search_finds_a_quadratic_minimum_and_respects_the_box() {
+        let mut f = |u: &[f64]| (u[0] - 0.3).powi(2) + 4.0 * (u[1] - 0.7).powi(2);
+        let (x, fx, used) = pattern_search(&mut f, vec![0.9, 0.1], f64::INFINITY, 200);
+        assert!((x[0] - 0.3).abs() < 2.0 * STEP_MIN && (x[1] - 0.7).abs() < 2.0 * STEP_MIN);
+        assert!(fx < 1e-4 && used <= 200, "{x:?} {fx} {used}");
+        let mut g = |u: &[f64]| -u[0] - u[1];
+        let (x, _, _) = pattern_search(&mut g, vec![0.5, 0.5], 0.0, 50);
+        assert_eq!(x, vec![1.0, 1.0]);
+    }
+
+    /// A Latin hypercube has exactly one point in each stratum of each axis, and the same
+    /// seed gives the same points.
+    #[test]
+    fn latin_hypercube_fills_every_stratum_once() {
+        let pts = latin_hypercube(7, 3, &mut Draws(5));
+        for axis in 0..3 {
+            let mut strata: Vec<usize> = pts.iter().map(|p| (p[axis] * 7.0) as usize).collect();
+            strata.sort_unstable();
+            assert_eq!(strata, (0..7).collect::<Vec<_>>());
+        }
+        assert_eq!(pts, latin_hypercube(7, 3, &mut Draws(5)));
+        assert_ne!(pts, latin_hypercube(7, 3, &mut Draws(6)));
+    }
+}
