@@ -120,6 +120,17 @@ impl Criterion {
         if m.is_nan() { f64::NEG_INFINITY } else { m }
     }
 
+    /// The unit as printed (`dB`, `%`, `uA`, `1/s`).
+    pub fn unit_label(&self) -> &'static str {
+        match self.unit {
+            "per_s" => "1/s",
+            "db" => "dB",
+            "pct" => "%",
+            "ua" => "uA",
+            other => other,
+        }
+    }
+
     /// The margin's metric key (`pah_settling_margin_s`).
     pub fn margin_key(&self) -> String {
         format!("{}_margin_{}", self.key, self.unit)

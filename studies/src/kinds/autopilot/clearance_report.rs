@@ -137,11 +137,7 @@ pub fn report(
             let mut panel = Panel::new(
                 cr.label,
                 "airspeed [m/s]",
-                format!(
-                    "margin to {} [{}]",
-                    cr.limit,
-                    cr.unit.replace("per_s", "1/s")
-                ),
+                format!("margin to {} [{}]", cr.limit, cr.unit_label()),
             );
             for (ih, h) in p.altitudes_m.iter().enumerate() {
                 let (mut x, mut y) = (Vec::new(), Vec::new());

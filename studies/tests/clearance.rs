@@ -1,0 +1,180 @@
+//! `autopilot-clearance` as a user runs it, on small grids and search budgets: a point the
+//! design record shows failing is reported failing (and one it shows cleared, cleared), the
+//! shards merge to the whole run byte for byte, the same seed gives the same worst cases on
+//! any thread count, and bad grid keys are one-line errors naming the file, line and key.
+//! (`studies run` shows each study's error as its one row of the run's table.)
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+mod common;
+use common::{merge, ok, run, stderr, tempdir};
+
+const STUDY: &str = "autopilot-clearance";
+
+/// The committed study file with `grid` (airspeeds and altitudes) and a one-start, one-step
+/// search budget.
+fn small(airspeeds: &str, altitudes: &str, gains: &str) -> String {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(src.join(format!("{STUDY}.toml"))).unwrap();
+    text.lines()
+        .map(|l| {
+            let key = l.split('=').next().unwrap_or("").trim();
+            match key {
+                "airspeeds_mps" => format!("airspeeds_mps = {airspeeds}"),
+                "altitudes_m" => format!("altitudes_m = {altitudes}"),
+                "gains" => format!("gains = \"{gains}\""),
+                "starts" | "refinements" | "linear_starts" | "linear_refinements" => {
+                    format!("{key} = 1")
+                }
+                _ => l.to_string(),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// A study folder with the project's gain sets and the clearance file `text`.
+fn study_dir(test: &str, text: &str) -> PathBuf {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempdir(&format!("defs-{test}"));
+    std::fs::create_dir_all(dir.join("gains")).unwrap();
+    for g in ["baseline", "envelope"] {
+        let name = format!("gains/{g}.toml");
+        std::fs::copy(src.join(&name), dir.join(&name)).unwrap();
+    }
+    std::fs::write(dir.join(format!("{STUDY}.toml")), text).unwrap();
+    dir
+}
+
+fn metrics(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join(STUDY).join("metrics.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// The data files (CSV and metrics) of the study's folder, by name.
+fn data(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let dir = dir.join(STUDY);
+    std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".csv") || n == "metrics.json")
+        .map(|n| (n.clone(), std::fs::read(dir.join(&n)).unwrap()))
+        .collect()
+}
+
+/// The baseline set at 35 m/s and 300 m: `studies/gains/README.md` (issue 11's measurements)
+/// has its PAH step settle in about 30 s against 10 s, and the design tool its heading select
+/// bank past 25 deg; the envelope set at 45 m/s and 300 m clears every criterion there
+/// (section 7's tables: PAH 5.2 s, RAH 3.4 s / 1.28 deg, ALH 0.38 m, calm LOC 0.5 uA).
+#[test]
+fn a_failing_point_is_reported_failing_and_a_cleared_point_cleared() {
+    let defs = study_dir("fail", &small("[35.0]", "[300.0]", "baseline"));
+    let out = tempdir("fail");
+    ok(&run(&defs, &out, &[STUDY]));
+    let m = metrics(&out);
+    assert_eq!(m["points_total"], 1.0);
+    assert_eq!(m["points_cleared"], 0.0, "{m}");
+    assert_eq!(m["criteria_met"], false);
+    let settling = m["grid_worst_pah_settling_margin_s"].as_f64().unwrap();
+    assert!(settling < -10.0, "PAH settling margin {settling} s");
+    let csv = std::fs::read_to_string(out.join(STUDY).join("clearance-map.csv")).unwrap();
+    let row = csv.lines().nth(1).unwrap();
+    assert!(row.ends_with(",0"), "the point's `cleared` column: {row}");
+
+    let defs = study_dir("clear", &small("[45.0]", "[300.0]", "envelope"));
+    let out = tempdir("clear");
+    ok(&run(&defs, &out, &[STUDY]));
+    let m = metrics(&out);
+    assert_eq!(m["points_cleared"], 1.0, "{m}");
+    let settling = m["grid_worst_pah_settling_margin_s"].as_f64().unwrap();
+    // 10 s less the design record's 5.2 s, to its one decimal.
+    assert!(
+        (settling - 4.8).abs() < 0.1,
+        "PAH settling margin {settling} s"
+    );
+}
+
+#[test]
+fn shards_merge_to_the_whole_run_and_the_seed_fixes_the_worst_cases() {
+    let defs = study_dir("shard", &small("[40.0, 50.0]", "[1000.0]", "envelope"));
+    let (one, two) = (tempdir("j1"), tempdir("j2"));
+    ok(&run(&defs, &one, &[STUDY, "--jobs", "1"]));
+    ok(&run(&defs, &two, &[STUDY, "--jobs", "2"]));
+    let whole = data(&one);
+    assert!(whole.contains_key("worst-cases.csv"), "{:?}", whole.keys());
+    assert!(data(&two) == whole, "1 and 2 jobs differ");
+    let shards: Vec<PathBuf> = (1..=2).map(|k| tempdir(&format!("s{k}"))).collect();
+    for (k, dir) in shards.iter().enumerate() {
+        let shard = format!("{}/2", k + 1);
+        ok(&run(&defs, dir, &[STUDY, "--shard", &shard]));
+    }
+    let merged = tempdir("merged");
+    ok(&merge(&shards, &defs, &merged));
+    assert!(
+        data(&merged) == whole,
+        "merged shards differ from the whole run"
+    );
+    // Another seed draws other starts: the search's worst cases move.
+    let other = tempdir("seed");
+    ok(&run(&defs, &other, &[STUDY, "--seed", "12"]));
+    let worst = |d: &Path| std::fs::read(d.join(STUDY).join("worst-cases.csv")).unwrap();
+    assert_ne!(
+        worst(&other),
+        worst(&one),
+        "seed 12 searched the same points"
+    );
+}
+
+#[test]
+fn bad_grid_keys_are_one_line_errors_with_file_line_and_key() {
+    let good = small("[45.0]", "[300.0]", "envelope");
+    for (key, from, to, needle) in [
+        (
+            "airspeeds_mps",
+            "airspeeds_mps = [45.0]",
+            "airspeeds_mps = []",
+            "is empty",
+        ),
+        (
+            "airspeeds_mps",
+            "airspeeds_mps = [45.0]",
+            "airspeeds_mps = [45.0, 60.0]",
+            "outside 35..55",
+        ),
+        (
+            "altitudes_m",
+            "altitudes_m = [300.0]",
+            "altitudes_m = [300.0, 300.0]",
+            "increasing",
+        ),
+        (
+            "flaps_deg",
+            "flaps_deg = [0.0]",
+            "flaps_deg = [0.0, 20.0]",
+            "only flaps up",
+        ),
+        ("search.starts", "starts = 1", "starts = 0", "at least 1"),
+        (
+            "search.airspeed_range_mps",
+            "airspeed_range_mps = [35.0, 55.0]",
+            "airspeed_range_mps = [55.0, 35.0]",
+            "increasing range",
+        ),
+    ] {
+        let text = good.replacen(from, to, 1);
+        assert_ne!(text, good, "{from}");
+        let line = text.lines().position(|l| l.starts_with(to)).unwrap() + 1;
+        let defs = study_dir("bad", &text);
+        let out = tempdir("bad-out");
+        let file = format!("{STUDY}.toml:{line}: `{key}`");
+        let o = run(&defs, &out, &[STUDY]);
+        let err = stderr(&o);
+        assert!(!o.status.success() && !err.contains("panicked"), "{err}");
+        // The study's row of the run's table is its one-line error.
+        let row: Vec<&str> = err.lines().filter(|l| l.contains("FAILED")).collect();
+        assert_eq!(row.len(), 1, "{err}");
+        assert!(row[0].contains(&file) && row[0].contains(needle), "{err}");
+    }
+}
