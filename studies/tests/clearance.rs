@@ -4,11 +4,10 @@
 //! any thread count, and bad grid keys are one-line errors naming the file, line and key.
 //! (`studies run` shows each study's error as its one row of the run's table.)
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{merge, ok, run, stderr, tempdir};
+use common::{assert_same_files, merge, ok, outputs, run, stderr, tempdir};
 
 const STUDY: &str = "autopilot-clearance";
 
@@ -52,18 +51,6 @@ fn metrics(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&text).unwrap()
 }
 
-/// The data files (CSV and metrics) of the study's folder, by name.
-fn data(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let dir = dir.join(STUDY);
-    std::fs::read_dir(&dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".csv") || n == "metrics.json")
-        .map(|n| (n.clone(), std::fs::read(dir.join(&n)).unwrap()))
-        .collect()
-}
-
 /// The baseline set at 35 m/s and 300 m: `studies/gains/README.md` (issue 11's measurements)
 /// has its PAH step settle in about 30 s against 10 s, and the design tool its heading select
 /// bank past 25 deg; the envelope set at 45 m/s and 300 m clears every criterion there
@@ -102,9 +89,10 @@ fn shards_merge_to_the_whole_run_and_the_seed_fixes_the_worst_cases() {
     let (one, two) = (tempdir("j1"), tempdir("j2"));
     ok(&run(&defs, &one, &[STUDY, "--jobs", "1"]));
     ok(&run(&defs, &two, &[STUDY, "--jobs", "2"]));
-    let whole = data(&one);
-    assert!(whole.contains_key("worst-cases.csv"), "{:?}", whole.keys());
-    assert!(data(&two) == whole, "1 and 2 jobs differ");
+    let whole = outputs(&one);
+    let worst_cases = format!("{STUDY}/worst-cases.csv");
+    assert!(whole.contains_key(&worst_cases), "{:?}", whole.keys());
+    assert_same_files(&whole, &outputs(&two), "1 and 2 jobs");
     let shards: Vec<PathBuf> = (1..=2).map(|k| tempdir(&format!("s{k}"))).collect();
     for (k, dir) in shards.iter().enumerate() {
         let shard = format!("{}/2", k + 1);
@@ -112,9 +100,10 @@ fn shards_merge_to_the_whole_run_and_the_seed_fixes_the_worst_cases() {
     }
     let merged = tempdir("merged");
     ok(&merge(&shards, &defs, &merged));
-    assert!(
-        data(&merged) == whole,
-        "merged shards differ from the whole run"
+    assert_same_files(
+        &whole,
+        &outputs(&merged),
+        "the merged shards and the whole run",
     );
     // Another seed draws other starts: the search's worst cases move.
     let other = tempdir("seed");

@@ -164,7 +164,7 @@ pub const CRITERIA: [Criterion; 16] = [
         Linear
     ),
     criterion!(
-        "gain_margin",
+        "gm",
         "db",
         "least gain margin at the actuators [dB]",
         6.0,
@@ -172,7 +172,7 @@ pub const CRITERIA: [Criterion; 16] = [
         Linear
     ),
     criterion!(
-        "phase_margin",
+        "pm",
         "deg",
         "least phase margin at the actuators [deg]",
         45.0,

@@ -190,7 +190,7 @@ pub fn report(
         out.metric(format!("grid_worst_{key}"), g);
         out.metric(format!("search_worst_{key}"), s);
         out.metric(format!("worst_{key}"), g.min(s));
-        violations += usize::from(!(s >= 0.0));
+        violations += usize::from(s.is_nan() || s < 0.0);
         evaluations += worst_search[k].map_or(0, |f| f.evaluations);
     }
     out.metric("search_violations", violations as f64);
