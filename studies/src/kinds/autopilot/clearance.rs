@@ -205,8 +205,9 @@ impl Batch for Clearance<'_> {
             out.extend(self.judge(Group::IlsDisturbed, &[c], &[]));
             Ok(out)
         } else {
-            let group = Group::ALL[index - np - nv];
-            Ok(search(&self.env, &p.search, group, self.seed, index))
+            // Seeded by the group, not the batch index: the search does not depend on the grid.
+            let g = index - np - nv;
+            Ok(search(&self.env, &p.search, Group::ALL[g], self.seed, g))
         }
     }
 

@@ -321,7 +321,12 @@ fn time_histories(
                         cr.label,
                         shown(f)
                     );
-                    if let FigureSpec::Plot(fig) = fig {
+                    if let FigureSpec::Plot(mut fig) = fig {
+                        // The kind's title prints the searched condition unrounded.
+                        fig.title = format!(
+                            "Worst case of {} ({at}), gain set {}",
+                            cr.key, c.env.gains.name
+                        );
                         out.plot(&stem, &caption, fig, data);
                     }
                 }

@@ -205,8 +205,8 @@ fn margin(k: usize, m: &Measured) -> f64 {
         .map_or(f64::NEG_INFINITY, |v| CRITERIA[k].margin(*v))
 }
 
-/// Searches `group`'s box for the least margin of each of its criteria; `task` (the batch
-/// index) and `seed` (the study's) seed the draws.
+/// Searches `group`'s box for the least margin of each of its criteria; `task` (the group's
+/// index in [`Group::ALL`]) and `seed` (the study's) seed the draws.
 pub fn search(env: &Env, s: &SearchSettings, group: Group, seed: u64, task: usize) -> Vec<Found> {
     let criteria = group.criteria();
     let (starts, refinements) = s.budget(group);
