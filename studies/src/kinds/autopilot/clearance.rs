@@ -12,6 +12,7 @@
 use super::clearance_criteria::{
     CRITERIA, Condition, Env, GRID_HEADING_CHANGES_DEG, GRID_INTERCEPT_DEG, Group,
 };
+use super::clearance_report::Grid;
 use super::clearance_search::{Found, SearchSettings, search};
 use super::load_gains;
 use crate::StudyError;
@@ -53,36 +54,6 @@ crate::study_params! {
     }
 }
 
-/// Non-finite numbers through JSON (which has none) as the strings `inf`, `-inf`, `NaN`, so
-/// a run's result survives the batch's JSON round trip exactly (a gain margin with no phase
-/// crossover is infinite).
-pub mod finite {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    /// Writes a finite number as a number, else as text.
-    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
-        if x.is_finite() {
-            s.serialize_f64(*x)
-        } else {
-            s.serialize_str(&x.to_string())
-        }
-    }
-
-    /// Reads a number, or `inf`, `-inf`, `NaN`.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Either {
-            Number(f64),
-            Text(String),
-        }
-        match Either::deserialize(d)? {
-            Either::Number(x) => Ok(x),
-            Either::Text(t) => t.parse().map_err(serde::de::Error::custom),
-        }
-    }
-}
-
 /// Largest grid (points) a study file may ask for: bounds the cost before anything runs.
 const MAX_POINTS: usize = 2000;
 /// Largest search budget (flights).
@@ -99,16 +70,18 @@ pub struct Clearance<'a> {
 }
 
 impl Clearance<'_> {
-    /// Grid points.
-    pub fn points(&self) -> usize {
-        let p = self.p;
-        p.airspeeds_mps.len() * p.altitudes_m.len() * p.flaps_deg.len()
+    /// The grid's layout.
+    fn grid(&self) -> Grid<'_> {
+        Grid {
+            airspeeds_mps: &self.p.airspeeds_mps,
+            altitudes_m: &self.p.altitudes_m,
+            flaps_deg: &self.p.flaps_deg,
+        }
     }
 
-    /// (airspeed, altitude, flaps) indices of grid point `k`.
-    pub fn point(&self, k: usize) -> (usize, usize, usize) {
-        let (nv, nh) = (self.p.airspeeds_mps.len(), self.p.altitudes_m.len());
-        (k % nv, (k / nv) % nh, k / (nv * nh))
+    /// Grid points.
+    fn points(&self) -> usize {
+        self.grid().points()
     }
 
     /// The grid condition at airspeed `v` and altitude `h`.
@@ -145,21 +118,12 @@ impl Clearance<'_> {
                     failure: m.err(),
                     evaluations: 1,
                 };
-                if worst[j].as_ref().is_none_or(|w| margin(&f) < margin(w)) {
+                if worst[j].as_ref().is_none_or(|w| f.margin() < w.margin()) {
                     worst[j] = Some(f);
                 }
             }
         }
         worst.into_iter().flatten().collect()
-    }
-}
-
-/// A found value's margin (a failed flight: -inf).
-pub fn margin(f: &Found) -> f64 {
-    if f.failure.is_some() {
-        f64::NEG_INFINITY
-    } else {
-        CRITERIA[f.criterion].margin(f.value)
     }
 }
 
@@ -174,7 +138,7 @@ impl Batch for Clearance<'_> {
         let p = self.p;
         let (np, nv) = (self.points(), p.airspeeds_mps.len());
         if index < np {
-            let (iv, ih, _) = self.point(index);
+            let (iv, ih, _) = self.grid().point(index);
             let c = self.grid_condition(p.airspeeds_mps[iv], p.altitudes_m[ih]);
             let level: Vec<Configuration> = Configuration::ALL
                 .into_iter()
@@ -216,18 +180,25 @@ impl Batch for Clearance<'_> {
         // Each grid point's worst of its own run and its airspeed's.
         let mut grid: Vec<Vec<Found>> = Vec::with_capacity(np);
         for k in 0..np {
-            let (iv, _, _) = self.point(k);
+            let (iv, _, _) = self.grid().point(k);
             let mut at: Vec<Option<Found>> = vec![None; CRITERIA.len()];
             for f in runs[k].iter().chain(&runs[np + iv]) {
                 let slot = &mut at[f.criterion];
-                if slot.as_ref().is_none_or(|w| margin(f) < margin(w)) {
+                if slot.as_ref().is_none_or(|w| f.margin() < w.margin()) {
                     *slot = Some(f.clone());
                 }
             }
             grid.push(at.into_iter().flatten().collect());
         }
         let searched: Vec<Found> = runs[np + nv..].iter().flatten().cloned().collect();
-        super::clearance_report::report(self, &grid, &searched)
+        super::clearance_report::report(
+            &self.grid(),
+            &self.env,
+            self.seed,
+            self.p.search.evaluations(),
+            &grid,
+            &searched,
+        )
     }
 }
 

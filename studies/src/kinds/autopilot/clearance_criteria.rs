@@ -527,3 +527,33 @@ fn linear(
     }
     Ok(vec![re, gm, pm])
 }
+
+/// Non-finite numbers through JSON (which has none) as the strings `inf`, `-inf`, `NaN`, so
+/// a run's result survives the batch's JSON round trip exactly (a gain margin with no phase
+/// crossover is infinite).
+pub mod finite {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes a finite number as a number, else as text.
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_finite() {
+            s.serialize_f64(*x)
+        } else {
+            s.serialize_str(&x.to_string())
+        }
+    }
+
+    /// Reads a number, or `inf`, `-inf`, `NaN`.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Either {
+            Number(f64),
+            Text(String),
+        }
+        match Either::deserialize(d)? {
+            Either::Number(x) => Ok(x),
+            Either::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}

@@ -3,8 +3,7 @@
 //! the metrics (`points_total`, `points_cleared`, `worst_<criterion>_margin_<unit>`,
 //! `criteria_met`).
 
-use super::clearance::{Clearance, margin};
-use super::clearance_criteria::{CRITERIA, Condition, Group};
+use super::clearance_criteria::{CRITERIA, Condition, Env, Group};
 use super::clearance_search::Found;
 use crate::StudyError;
 use crate::base::{FigureSpec, StudyOutput};
@@ -37,12 +36,36 @@ fn place(group: Group, c: &Condition) -> String {
     }
 }
 
+/// The grid's axes: point `k` is airspeed `k % nv`, altitude `(k / nv) % nh`, flaps
+/// `k / (nv nh)`.
+pub struct Grid<'a> {
+    /// Airspeeds [m/s].
+    pub airspeeds_mps: &'a [f64],
+    /// Altitudes [m].
+    pub altitudes_m: &'a [f64],
+    /// Flap settings [deg].
+    pub flaps_deg: &'a [f64],
+}
+
+impl Grid<'_> {
+    /// Number of points.
+    pub fn points(&self) -> usize {
+        self.airspeeds_mps.len() * self.altitudes_m.len() * self.flaps_deg.len()
+    }
+
+    /// (airspeed, altitude, flaps) indices of point `k`.
+    pub fn point(&self, k: usize) -> (usize, usize, usize) {
+        let (nv, nh) = (self.airspeeds_mps.len(), self.altitudes_m.len());
+        (k % nv, (k / nv) % nh, k / (nv * nh))
+    }
+}
+
 /// A margin for a table: the number, or why the flight failed.
 fn shown(f: &Found) -> String {
     match &f.failure {
         Some(e) => format!("**flight failed**: {e}"),
-        None if margin(f) < 0.0 => format!("**{:+.3}**", margin(f)),
-        None => format!("{:+.3}", margin(f)),
+        None if f.margin() < 0.0 => format!("**{:+.3}**", f.margin()),
+        None => format!("{:+.3}", f.margin()),
     }
 }
 
@@ -50,7 +73,7 @@ fn shown(f: &Found) -> String {
 fn least(found: &[Found]) -> Vec<Option<&Found>> {
     let mut at: Vec<Option<&Found>> = vec![None; CRITERIA.len()];
     for f in found {
-        if at[f.criterion].is_none_or(|w| margin(f) < margin(w)) {
+        if at[f.criterion].is_none_or(|w| f.margin() < w.margin()) {
             at[f.criterion] = Some(f);
         }
     }
@@ -59,19 +82,21 @@ fn least(found: &[Found]) -> Vec<Option<&Found>> {
 
 /// Margin relative to the limit's size (for comparing criteria on one axis).
 fn relative(f: &Found) -> f64 {
-    margin(f) / CRITERIA[f.criterion].limit.abs()
+    f.margin() / CRITERIA[f.criterion].limit.abs()
 }
 
 /// The report from every grid point's margins (`grid[point]`, one [`Found`] per criterion)
 /// and the search's worst cases.
 pub fn report(
-    c: &Clearance,
+    p: &Grid,
+    env: &Env,
+    seed: u64,
+    search_flights: usize,
     grid: &[Vec<Found>],
     searched: &[Found],
 ) -> Result<StudyOutput, StudyError> {
-    let p = c.p;
     let mut out = StudyOutput::default();
-    let gain_set = &c.env.gains.name;
+    let gain_set = &env.gains.name;
     // The grid: table, clearance map and margins per criterion.
     let mut header = vec![
         "airspeed_mps".to_string(),
@@ -86,13 +111,13 @@ pub fn report(
     let mut cleared = 0;
     let mut failing: Vec<Vec<String>> = vec![Vec::new(); CRITERIA.len()];
     for (k, at) in grid.iter().enumerate() {
-        let (iv, ih, ifl) = c.point(k);
+        let (iv, ih, ifl) = p.point(k);
         let (v, h, fl) = (p.airspeeds_mps[iv], p.altitudes_m[ih], p.flaps_deg[ifl]);
         let mut row = vec![v, h, fl];
         let mut n_failed = 0;
         for f in at {
-            row.push(margin(f));
-            if margin(f) < 0.0 || margin(f).is_nan() {
+            row.push(f.margin());
+            if f.margin() < 0.0 || f.margin().is_nan() {
                 n_failed += 1;
                 failing[f.criterion].push(format!("{v:.0}/{h:.0}"));
             }
@@ -121,8 +146,8 @@ pub fn report(
             x_label: "airspeed [m/s]".into(),
             y_label: "altitude [m]".into(),
             colorbar_label: "criteria failed".into(),
-            x: p.airspeeds_mps.clone(),
-            y: p.altitudes_m.clone(),
+            x: p.airspeeds_mps.to_vec(),
+            y: p.altitudes_m.to_vec(),
             values: failed_map,
             value_range: Some((0.0, n_failed_max)),
             ..HeatMap::default()
@@ -142,12 +167,12 @@ pub fn report(
             for (ih, h) in p.altitudes_m.iter().enumerate() {
                 let (mut x, mut y) = (Vec::new(), Vec::new());
                 for (pt, at) in grid.iter().enumerate() {
-                    let (iv, jh, ifl) = c.point(pt);
+                    let (iv, jh, ifl) = p.point(pt);
                     if jh == ih && ifl == 0 {
                         let m = at
                             .iter()
                             .find(|f| f.criterion == k)
-                            .map_or(f64::NAN, margin);
+                            .map_or(f64::NAN, Found::margin);
                         x.push(p.airspeeds_mps[iv]);
                         y.push(m);
                         data.push(vec![k as f64, p.airspeeds_mps[iv], *h, m]);
@@ -162,7 +187,7 @@ pub fn report(
                     Series::markers(
                         "search's worst",
                         vec![f.condition.airspeed_mps],
-                        vec![margin(f)],
+                        vec![f.margin()],
                     )
                     .with_color(6),
                 );
@@ -185,8 +210,8 @@ pub fn report(
     let mut evaluations = 0;
     for (k, cr) in CRITERIA.iter().enumerate() {
         let key = cr.margin_key();
-        let g = worst_grid[k].as_ref().map_or(f64::NAN, margin);
-        let s = worst_search[k].map_or(f64::NAN, margin);
+        let g = worst_grid[k].as_ref().map_or(f64::NAN, Found::margin);
+        let s = worst_search[k].map_or(f64::NAN, Found::margin);
         out.metric(format!("grid_worst_{key}"), g);
         out.metric(format!("search_worst_{key}"), s);
         out.metric(format!("worst_{key}"), g.min(s));
@@ -194,15 +219,15 @@ pub fn report(
         evaluations += worst_search[k].map_or(0, |f| f.evaluations);
     }
     out.metric("search_violations", violations as f64);
-    out.metric("search_flights", p.search.evaluations() as f64);
+    out.metric("search_flights", search_flights as f64);
     let met = cleared == total && violations == 0;
     out.flag("criteria_met", met);
     out.headline = Some("points_cleared".into());
     // Notes: the verdict, the criteria, where they fail.
     let mut note = format!(
         "Gain set `{gain_set}`: cleared at **{cleared} of {total}** grid points; the worst-case search ({} flights, {evaluations} counted per criterion, seed {}) found {violations} of {} criteria violated somewhere in the box. Criteria met: {}.\n\n| criterion | limit | least margin on the grid (where) | least margin found by the search (where) |\n|---|---|---|---|\n",
-        p.search.evaluations(),
-        c.seed,
+        search_flights,
+        seed,
         CRITERIA.len(),
         if met { "yes" } else { "**no**" }
     );
@@ -255,8 +280,8 @@ pub fn report(
         let c0 = s.map(|f| f.condition);
         worst.push(vec![
             k as f64,
-            g.map_or(f64::NAN, margin),
-            s.map_or(f64::NAN, margin),
+            g.map_or(f64::NAN, Found::margin),
+            s.map_or(f64::NAN, Found::margin),
             c0.map_or(f64::NAN, |c| c.airspeed_mps),
             c0.map_or(f64::NAN, |c| c.altitude_m),
             c0.map_or(f64::NAN, |c| c.heading_change_deg),
@@ -289,14 +314,14 @@ pub fn report(
         Figure::new(format!("Worst cases, gain set {gain_set}"), vec![rel, map]),
         worst,
     );
-    time_histories(c, &mut out, &worst_grid, &worst_search);
+    time_histories(env, &mut out, &worst_grid, &worst_search);
     Ok(out)
 }
 
 /// For each flight group, the time history of its worst case (the least relative margin of
 /// its criteria on the grid or in the search), from the mode's study kind.
 fn time_histories(
-    c: &Clearance,
+    env: &Env,
     out: &mut StudyOutput,
     worst_grid: &[Option<Found>],
     worst_search: &[Option<&Found>],
@@ -312,7 +337,7 @@ fn time_histories(
         };
         let cr = &CRITERIA[f.criterion];
         let at = place(group, &f.condition);
-        match c.env.time_history(group, &f.condition) {
+        match env.time_history(group, &f.condition) {
             Ok(h) => {
                 for ((stem, caption, fig), (_, data)) in h.figures.into_iter().zip(h.tables) {
                     let stem = format!("worst-{}-{stem}", group.name());
@@ -325,7 +350,7 @@ fn time_histories(
                         // The kind's title prints the searched condition unrounded.
                         fig.title = format!(
                             "Worst case of {} ({at}), gain set {}",
-                            cr.key, c.env.gains.name
+                            cr.key, env.gains.name
                         );
                         out.plot(&stem, &caption, fig, data);
                     }

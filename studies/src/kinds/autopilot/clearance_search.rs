@@ -191,12 +191,23 @@ pub struct Found {
     /// Where.
     pub condition: Condition,
     /// The criterion's value there (NaN-free; a failed flight is `failure`).
-    #[serde(with = "super::clearance::finite")]
+    #[serde(with = "super::clearance_criteria::finite")]
     pub value: f64,
     /// Why the flight failed, if it did.
     pub failure: Option<String>,
     /// Flights spent on this criterion (its share of the starts included).
     pub evaluations: usize,
+}
+
+impl Found {
+    /// The criterion's margin here (a failed flight: -inf).
+    pub fn margin(&self) -> f64 {
+        if self.failure.is_some() {
+            f64::NEG_INFINITY
+        } else {
+            CRITERIA[self.criterion].margin(self.value)
+        }
+    }
 }
 
 /// A measured value's margin for criterion `k` (a failed flight: -inf).
