@@ -9,8 +9,11 @@
 //!
 //! Controller states `xc`: [`XC_PITCH`] = integral of the pitch error, [`XC_ROLL`] = of the bank
 //! error, [`XC_CLIMB`] = of the climb-rate error, [`XC_GLIDE`] = of the glide-path deviation,
-//! [`XC_TRACK`] = of the cross-track deviation.
+//! [`XC_TRACK`] = of the cross-track deviation; [`XC_GS_FILTER`], [`XC_GS_BIAS`],
+//! [`XC_LOC_FILTER`], [`XC_LOC_BIAS`] = the beam-inertial complementary filters' estimates of
+//! the glide-path and cross-track deviations and their rate biases ([`crate::beam_filter`]).
 
+use crate::beam_filter::{self, runway_velocity};
 use crate::gains::{GainSet, Gains};
 use crate::modes::{
     AsymmetricMode, Mode, ModeController, ModeState, SwitchSignals, SymmetricMode, Transition,
@@ -19,7 +22,7 @@ use nalgebra::SVector;
 use std::f64::consts::PI;
 
 /// Number of controller states.
-pub const N_XC: usize = 5;
+pub const N_XC: usize = 9;
 /// Index of the pitch-error integral in `xc`.
 pub const XC_PITCH: usize = 0;
 /// Index of the bank-error integral.
@@ -30,6 +33,14 @@ pub const XC_CLIMB: usize = 2;
 pub const XC_GLIDE: usize = 3;
 /// Index of the cross-track-deviation integral.
 pub const XC_TRACK: usize = 4;
+/// Index of the filtered glide-path deviation [m].
+pub const XC_GS_FILTER: usize = 5;
+/// Index of the glide-path filter's rate bias [m/s].
+pub const XC_GS_BIAS: usize = 6;
+/// Index of the filtered cross-track deviation [m].
+pub const XC_LOC_FILTER: usize = 7;
+/// Index of the cross-track filter's rate bias [m/s].
+pub const XC_LOC_BIAS: usize = 8;
 
 /// Controller state vector.
 pub type ControllerState = SVector<f64, N_XC>;
@@ -79,6 +90,10 @@ pub struct Measurements {
     pub altitude_m: f64,
     /// Rate of climb [m/s].
     pub climb_rate_mps: f64,
+    /// Ground velocity, north component [m/s].
+    pub velocity_north_mps: f64,
+    /// Ground velocity, east component [m/s].
+    pub velocity_east_mps: f64,
     /// Glideslope.
     pub glideslope: Beam,
     /// Localizer.
@@ -467,18 +482,40 @@ impl Autopilot {
             }
             SymmetricMode::Als => Some(clip(refs.climb_rate_mps, -hdot_max, hdot_max).0),
             SymmetricMode::GsCoupled => {
-                let d = if y.glideslope.valid {
+                let beam = if y.glideslope.valid {
                     y.glideslope.deviation_m()
                 } else {
                     0.0
                 };
-                let raw = -y.airspeed_mps * self.courses.glide_path_rad.sin()
-                    - g.k_d * d
-                    - g.ki_d * xc[XC_GLIDE];
+                let gamma = self.courses.glide_path_rad;
+                let w = self.gains.glideslope.filter_radps;
+                // The path's own descent rate, and the deviation flown: the raw beam, or the
+                // beam-inertial filtered one (then on the ground speed, which gusts leave alone).
+                let (path_rate, d) = if w > 0.0 {
+                    let (along, _) = runway_velocity(
+                        y.velocity_north_mps,
+                        y.velocity_east_mps,
+                        self.courses.runway_heading_rad,
+                    );
+                    let (dx, db) = beam_filter::derivatives(
+                        xc[XC_GS_FILTER],
+                        xc[XC_GS_BIAS],
+                        beam,
+                        y.glideslope.valid,
+                        y.climb_rate_mps + along * gamma.tan(),
+                        w,
+                    );
+                    out.xc_dot[XC_GS_FILTER] = dx;
+                    out.xc_dot[XC_GS_BIAS] = db;
+                    (-along * gamma.tan(), xc[XC_GS_FILTER])
+                } else {
+                    (-y.airspeed_mps * gamma.sin(), beam)
+                };
+                let raw = path_rate - g.k_d * d - g.ki_d * xc[XC_GLIDE];
                 let (c, clipped) = clip(raw, -hdot_max, hdot_max);
                 out.xc_dot[XC_GLIDE] = d;
                 out.integrate[XC_GLIDE] =
-                    may_integrate(clipped, raw, c, -g.ki_d, d) && y.glideslope.valid;
+                    may_integrate(clipped, raw, c, -g.ki_d, d) && (y.glideslope.valid || w > 0.0);
                 Some(c)
             }
         };
@@ -534,16 +571,67 @@ impl Autopilot {
                 &mut out,
             )),
         };
+        let b = lim.bank_max_rad - lim.bank_margin_rad;
+        let track = &self.gains.localizer_track;
         out.bank_ref_rad = match heading_ref {
+            _ if modes.asymmetric == AsymmetricMode::LocCoupled && track.filter_radps > 0.0 => {
+                self.track_law(xc, y, g, &mut out)
+            }
             None => refs.bank_rad,
             Some(psi_ref) => {
                 out.heading_ref_rad = psi_ref;
-                let b = lim.bank_max_rad - lim.bank_margin_rad;
                 clip(g.k_psi * wrap_pi(psi_ref - y.psi_rad), -b, b).0
             }
         };
         self.inner(xc, y, modes, &mut out, g);
         out
+    }
+
+    /// LOC's track law (designed here; the envelope set): the cross-track deviation `y`
+    /// (right of the centreline) and its rate come from the beam-inertial filter
+    /// ([`crate::beam_filter`]), and
+    /// ```text
+    /// ydot_c  = -sat(k_ydot y_hat, V_g sin(intercept_max))
+    /// phi_ref = sat(k_phi_ydot (ydot_c - ydot_hat), bank_max - bank_margin)
+    /// ydot_hat = V_g,right + b_hat
+    /// ```
+    /// The rate is the ground track's, so a steady crosswind leaves no standoff: the
+    /// aircraft crabs into it without a heading error to hold (the heading law needs
+    /// `V_w / (V k_y)` of deviation, 80 m at 7 m/s and 45 m/s, until its integral takes
+    /// over). In the linear range it is `phi_ref = -k_phi_ydot (k_ydot y + ydot)`, with
+    /// `ydot'' = g tan(phi)` a second-order path loop of `w_n^2 = g k_phi_ydot k_ydot`,
+    /// `2 zeta w_n = g k_phi_ydot` (Blakelock, *Automatic Control of Aircraft and Missiles*,
+    /// 2nd ed., section 5.6, the localizer loop written on cross-track rate).
+    fn track_law(
+        &self,
+        xc: &ControllerState,
+        y: &Measurements,
+        g: &Gains,
+        out: &mut LawOutput,
+    ) -> f64 {
+        let lim = &self.gains.limits;
+        let beam = &y.localizer;
+        let beam_m = if beam.valid { beam.deviation_m() } else { 0.0 };
+        let (along, right) = runway_velocity(
+            y.velocity_north_mps,
+            y.velocity_east_mps,
+            self.courses.runway_heading_rad,
+        );
+        let (dx, db) = beam_filter::derivatives(
+            xc[XC_LOC_FILTER],
+            xc[XC_LOC_BIAS],
+            beam_m,
+            beam.valid,
+            right,
+            self.gains.localizer_track.filter_radps,
+        );
+        out.xc_dot[XC_LOC_FILTER] = dx;
+        out.xc_dot[XC_LOC_BIAS] = db;
+        let rate_max = along.hypot(right) * self.gains.localizer.intercept_max_rad.sin();
+        let ydot_c = -clip(g.loc_k_ydot * xc[XC_LOC_FILTER], -rate_max, rate_max).0;
+        let ydot = right + xc[XC_LOC_BIAS];
+        let b = lim.bank_max_rad - lim.bank_margin_rad;
+        clip(g.loc_k_phi_ydot * (ydot_c - ydot), -b, b).0
     }
 
     /// The inner loops (PAH, RAH) from `out.pitch_ref_rad` and `out.bank_ref_rad`.
@@ -627,6 +715,20 @@ impl Autopilot {
         {
             self.altitude_target_m = self.modes.preselected_altitude_m();
         }
+        // The beam-inertial filters start at coupling from the beam, with no rate bias.
+        for (tr, beam, i) in [
+            (switches[0], &y.glideslope, XC_GS_FILTER),
+            (switches[1], &y.localizer, XC_LOC_FILTER),
+        ] {
+            let coupled = [
+                SymmetricMode::GsCoupled.into(),
+                AsymmetricMode::LocCoupled.into(),
+            ];
+            if tr.is_some_and(|t| coupled.contains(&t.to)) {
+                self.xc[i] = if beam.valid { beam.deviation_m() } else { 0.0 };
+                self.xc[i + 1] = 0.0;
+            }
+        }
         let refs = self.references(time_s);
         let modes = self.modes.modes();
         let mut out = self.law(&self.xc, y, modes, &refs, &g);
@@ -706,6 +808,10 @@ impl Autopilot {
                     .max(self.gains.vor_nav.intercept_max_rad),
                 g.loc_ki_y.max(g.nav_ki_y),
             ),
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::INFINITY,
         ];
         for (x, b) in self.xc.iter_mut().zip(b) {
             *x = x.clamp(-b, b);

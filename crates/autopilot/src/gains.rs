@@ -104,6 +104,9 @@ pub struct GlideslopeGains {
     pub k_d: Schedule,
     /// Integral gain on the deviation [1/s^2].
     pub ki_d: Schedule,
+    /// Natural frequency of the beam-inertial complementary filter of the deviation [rad/s]
+    /// (0: the law flies the raw beam, as FDC's; see `crate::BeamFilter`).
+    pub filter_radps: f64,
 }
 
 /// Heading hold / select (designed here).
@@ -116,12 +119,26 @@ pub struct HeadingGains {
 /// A course-following law (VOR NAV or LOC, designed here).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CourseGains {
-    /// Heading correction per metre of cross-track deviation [rad/m].
+    /// Heading correction per metre of cross-track deviation [rad/m] (heading law).
     pub k_y: Schedule,
-    /// Integral gain on the cross-track deviation [rad/(m s)].
+    /// Integral gain on the cross-track deviation [rad/(m s)] (heading law).
     pub ki_y: Schedule,
-    /// Largest heading correction (intercept angle) [rad].
+    /// Largest heading correction (intercept angle) [rad]; in the track law the largest
+    /// track angle to the course.
     pub intercept_max_rad: f64,
+}
+
+/// The localizer's track law (designed here, envelope set): the beam-inertial filtered
+/// cross-track deviation commands a cross-track rate, and its error a bank angle. In use when
+/// `filter_radps` > 0; otherwise LOC flies the heading law of [`CourseGains`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackGains {
+    /// Natural frequency of the beam-inertial complementary filter [rad/s] (0: off).
+    pub filter_radps: f64,
+    /// Cross-track-rate command per metre of deviation [1/s].
+    pub k_ydot: Schedule,
+    /// Bank reference per cross-track-rate error [rad/(m/s)].
+    pub k_phi_ydot: Schedule,
 }
 
 /// Speed protection (designed here; FDC's Beaver autopilot has none): the autothrottle, a
@@ -207,6 +224,8 @@ pub struct GainSet {
     pub vor_nav: CourseGains,
     /// LOC.
     pub localizer: CourseGains,
+    /// LOC's track law (the `[localizer]` table's `filter_radps`, `k_ydot`, `k_phi_ydot`).
+    pub localizer_track: TrackGains,
     /// Autothrottle and low-speed protection.
     pub speed: SpeedGains,
     /// Limiters.
@@ -240,6 +259,8 @@ pub struct Gains {
     pub nav_ki_y: f64,
     pub loc_k_y: f64,
     pub loc_ki_y: f64,
+    pub loc_k_ydot: f64,
+    pub loc_k_phi_ydot: f64,
     pub k_v: f64,
     pub ki_v: f64,
 }
@@ -279,6 +300,8 @@ impl GainSet {
             nav_ki_y: self.vor_nav.ki_y.at(v),
             loc_k_y: self.localizer.k_y.at(v),
             loc_ki_y: self.localizer.ki_y.at(v),
+            loc_k_ydot: self.localizer_track.k_ydot.at(v),
+            loc_k_phi_ydot: self.localizer_track.k_phi_ydot.at(v),
             k_v: self.speed.k_v.at(v),
             ki_v: self.speed.ki_v.at(v),
         }
@@ -337,7 +360,11 @@ impl GainSet {
             k_phi, k_r, dar, drr, ki_2, k_turn_rudder, k_turn_aileron, k_beta);
         let altitude_select = scheduled!(r, "altitude_select", VerticalSpeedGains; k_hdot, ki_hdot);
         let altitude_hold = scheduled!(r, "altitude_hold", AltitudeHoldGains; k_h);
-        let glideslope = scheduled!(r, "glideslope", GlideslopeGains; k_d, ki_d);
+        let glideslope = GlideslopeGains {
+            k_d: r.schedule("glideslope", "k_d")?,
+            ki_d: r.schedule("glideslope", "ki_d")?,
+            filter_radps: r.non_negative("glideslope", "filter_radps")?,
+        };
         let heading_hold = scheduled!(r, "heading_hold", HeadingGains; k_psi);
         let course = |r: &mut Reader, s: &str| -> Result<CourseGains, AutopilotError> {
             Ok(CourseGains {
@@ -348,6 +375,21 @@ impl GainSet {
         };
         let vor_nav = course(&mut r, "vor_nav")?;
         let localizer = course(&mut r, "localizer")?;
+        // The track law's gains are read only where the law is on (filter_radps > 0).
+        let filter_radps = r.non_negative("localizer", "filter_radps")?;
+        let localizer_track = if filter_radps > 0.0 {
+            TrackGains {
+                filter_radps,
+                k_ydot: r.schedule("localizer", "k_ydot")?,
+                k_phi_ydot: r.schedule("localizer", "k_phi_ydot")?,
+            }
+        } else {
+            TrackGains {
+                filter_radps,
+                k_ydot: Schedule::constant(0.0),
+                k_phi_ydot: Schedule::constant(0.0),
+            }
+        };
         let speed = SpeedGains {
             k_v: r.schedule("speed", "k_v")?,
             ki_v: r.schedule("speed", "ki_v")?,
@@ -382,6 +424,7 @@ impl GainSet {
             heading_hold,
             vor_nav,
             localizer,
+            localizer_track,
             speed,
             limits,
         })
@@ -495,6 +538,16 @@ impl Reader<'_> {
             Ok(x)
         } else {
             Err(self.invalid(section, key, &format!("must be > 0, got {x}")))
+        }
+    }
+
+    fn non_negative(&mut self, section: &str, key: &str) -> Result<f64, AutopilotError> {
+        let v = self.get(section, key)?.clone();
+        let x = self.number(section, key, &v)?;
+        if x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(section, key, &format!("must be >= 0, got {x}")))
         }
     }
 

@@ -73,6 +73,7 @@
 #![forbid(unsafe_code)]
 
 mod actuator;
+pub mod beam_filter;
 mod controller;
 pub mod design;
 pub mod envelope;
@@ -89,12 +90,14 @@ pub use actuator::{
 };
 pub use controller::{
     Autopilot, Beam, ControllerState, Courses, Engagement, G_MPS2, LawOutput, Measurements, N_XC,
-    ReferenceSteps, References, XC_CLIMB, XC_GLIDE, XC_PITCH, XC_ROLL, XC_TRACK, wrap_pi,
+    ReferenceSteps, References, XC_CLIMB, XC_GLIDE, XC_GS_BIAS, XC_GS_FILTER, XC_LOC_BIAS,
+    XC_LOC_FILTER, XC_PITCH, XC_ROLL, XC_TRACK, wrap_pi,
 };
 pub use error::AutopilotError;
 pub use gains::{
     AltitudeHoldGains, CourseGains, DESIGN_AIRSPEEDS_MPS, GainSet, Gains, GlideslopeGains,
-    HeadingGains, Limits, PahGains, RahGains, Sampling, Schedule, SpeedGains, VerticalSpeedGains,
+    HeadingGains, Limits, PahGains, RahGains, Sampling, Schedule, SpeedGains, TrackGains,
+    VerticalSpeedGains,
 };
 pub use linear::{
     BrokenLoop, CHANNELS, LoopAnalysis, LoopMargins, REFERENCE_INPUTS, SWEEP_RADPS, analyse_loops,

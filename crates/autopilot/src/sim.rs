@@ -75,6 +75,8 @@ pub fn measure(
         phi_rad: x[idx::PHI],
         altitude_m: x[idx::ALTITUDE],
         climb_rate_mps: ve.z,
+        velocity_north_mps: ve.x,
+        velocity_east_mps: ve.y,
         ..Measurements::default()
     };
     let mut r = NavReadings::default();

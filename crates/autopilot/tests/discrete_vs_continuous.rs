@@ -20,7 +20,7 @@
 
 use autopilot::{
     Actuators, AsymmetricMode, Autopilot, BASELINE_GAINS_TOML, ClosedLoopSettings, Courses,
-    Environment, GainSet, ModeState, NavAids, PilotThrottle, ReferenceSteps, SymmetricMode,
+    Environment, GainSet, ModeState, N_XC, NavAids, PilotThrottle, ReferenceSteps, SymmetricMode,
     engagement, fly, measure,
 };
 use beaver_model::integrate::rk4_step;
@@ -128,41 +128,42 @@ impl Case {
         let ap = self.autopilot(gains(0.02, false));
         let actuators = Actuators::default_for(&self.beaver.data().limits);
         let nav = NavAids::default();
-        // z = [x (12), surfaces (3), controller states (5)]
-        let mut z = SVector::<f64, 20>::zeros();
+        // z = [x (12), surfaces (3), controller states (N_XC)]
+        let mut z = SVector::<f64, { 15 + N_XC }>::zeros();
         z.fixed_rows_mut::<12>(0).copy_from(&self.x0);
         for i in 0..3 {
             z[12 + i] = self.u0[i];
         }
-        let mut rhs =
-            |t: f64, z: &SVector<f64, 20>| -> Result<SVector<f64, 20>, beaver_model::ModelError> {
-                let x: State = z.fixed_rows::<12>(0).into_owned();
-                let (y, _) = measure(&x, &WindInput::zeros(), &nav, Default::default());
-                let xc = z.fixed_rows::<5>(15).into_owned();
-                let out = ap.law(
-                    &xc,
-                    &y,
-                    self.modes,
-                    &ap.references(t),
-                    &ap.gains().at(y.airspeed_mps),
-                );
-                let mut u = self.u0;
-                let mut dz = SVector::<f64, 20>::zeros();
-                for i in 0..3 {
-                    u[i] = z[12 + i];
-                    dz[12 + i] = actuators.channels[i]
-                        .derivative(z[12 + i], 0.0, out.commands_rad[i])
-                        .0;
+        let mut rhs = |t: f64,
+                       z: &SVector<f64, { 15 + N_XC }>|
+         -> Result<SVector<f64, { 15 + N_XC }>, beaver_model::ModelError> {
+            let x: State = z.fixed_rows::<12>(0).into_owned();
+            let (y, _) = measure(&x, &WindInput::zeros(), &nav, Default::default());
+            let xc = z.fixed_rows::<N_XC>(15).into_owned();
+            let out = ap.law(
+                &xc,
+                &y,
+                self.modes,
+                &ap.references(t),
+                &ap.gains().at(y.airspeed_mps),
+            );
+            let mut u = self.u0;
+            let mut dz = SVector::<f64, { 15 + N_XC }>::zeros();
+            for i in 0..3 {
+                u[i] = z[12 + i];
+                dz[12 + i] = actuators.channels[i]
+                    .derivative(z[12 + i], 0.0, out.commands_rad[i])
+                    .0;
+            }
+            for i in 0..N_XC {
+                if out.integrate[i] {
+                    dz[15 + i] = out.xc_dot[i];
                 }
-                for i in 0..5 {
-                    if out.integrate[i] {
-                        dz[15 + i] = out.xc_dot[i];
-                    }
-                }
-                let dx = self.beaver.derivatives(&x, &u, &WindInput::zeros())?;
-                dz.fixed_rows_mut::<12>(0).copy_from(&dx);
-                Ok(dz)
-            };
+            }
+            let dx = self.beaver.derivatives(&x, &u, &WindInput::zeros())?;
+            dz.fixed_rows_mut::<12>(0).copy_from(&dx);
+            Ok(dz)
+        };
         let per_grid = (GRID_S / h).round() as usize;
         let n = (DURATION_S / GRID_S).round() as usize;
         let mut out = vec![self.x0];

@@ -6,11 +6,13 @@
 //! and +0.010 1/s, the same with every gain set: the path is flown by the elevator). Then the
 //! flight criteria the set meets at 45..55 m/s (the 35..40 m/s failures are in the record).
 
+use atmosphere_turbulence::WindProfile;
 use autopilot::envelope::{
     AttitudeLoop, Configuration, LinearPoints, altitude_hold_turn, attitude_step,
     climb_beyond_power, heading_select, linear_scenario,
 };
-use autopilot::{GainSet, analyse_loops};
+use autopilot::{BASELINE_GAINS_TOML, GainSet, Scenario, analyse_loops};
+use beaver_model::AirMass;
 
 fn envelope() -> GainSet {
     GainSet::from_toml_str(
@@ -23,7 +25,7 @@ fn envelope() -> GainSet {
 
 #[test]
 fn the_envelope_set_has_6_db_and_45_deg_at_every_actuator_over_35_to_55_mps() {
-    // At 600 m; the design tool sweeps 300..3000 m (least GM 19.1 dB, least PM 47.4 deg).
+    // At 600 m; the design tool sweeps 300..3000 m (least GM 19.1 dB, least PM 46.9 deg).
     let g = envelope();
     let (mut gm_min, mut pm_min) = (f64::INFINITY, f64::INFINITY);
     for c in Configuration::ALL {
@@ -108,4 +110,47 @@ fn the_autothrottle_holds_the_height_in_a_low_speed_turn() {
     let held = altitude_hold_turn(&g, 40.0, 3000.0, 20.0, true).unwrap();
     eprintln!("fixed throttle {fixed:.2} m, autothrottle {held:.2} m");
     assert!(fixed > 5.0 && held <= 5.0, "{fixed} {held}");
+}
+
+/// Largest |GS| and |LOC| currents [uA] from 300 m to 60 m height of the benchmark approach
+/// (45 m/s, 13 km out, 1500 m left, 30 deg intercept) in a steady crosswind from the right.
+fn ils_in_crosswind(gains: GainSet, crosswind_mps: f64) -> (f64, f64) {
+    let s = Scenario::ils_approach(45.0, 400.0, 13000.0, 1500.0, 30f64.to_radians(), 60.0).unwrap();
+    let heading = s.nav.ils.unwrap().runway().heading_deg;
+    let mut air = AirMass::new(WindProfile::constant(crosswind_mps, heading + 90.0));
+    let mut ap = s.autopilot(gains);
+    let r = s
+        .fly_with(&mut ap, &mut |t, x| air.wind_input(t, x), None)
+        .unwrap();
+    assert!(r.stopped_early, "did not reach 60 m");
+    let (mut gs, mut loc) = (0.0f64, 0.0f64);
+    for ils in r.samples.iter().filter_map(|x| x.nav.ils) {
+        if (60.0..=300.0).contains(&ils.geometry.runway_frame.hf_m) {
+            gs = gs.max(ils.glideslope.current_ua.abs());
+            loc = loc.max(ils.localizer.current_ua.abs());
+        }
+    }
+    (gs, loc)
+}
+
+#[test]
+fn the_track_law_leaves_no_crosswind_standoff_on_the_localizer() {
+    // A 7 m/s crosswind (the Monte Carlo's largest) needs a 9 deg crab at 45 m/s. The heading
+    // law holds it with a deviation V_w / (V k_y) = 82 m after the capture, which its slow
+    // integral (k_y / ki_y = 48 s) then takes off; the envelope set's track law steers the
+    // ground track, so the crab costs no deviation. Measured from 300 to 60 m, calm -> 7 m/s
+    // crosswind: envelope LOC 0.65 -> 0.64 uA (GS 0.87); baseline LOC 0.33 -> 2.13 uA.
+    let base = || GainSet::from_toml_str(BASELINE_GAINS_TOML, "baseline.toml", "baseline").unwrap();
+    let (gs, loc) = ils_in_crosswind(envelope(), 7.0);
+    let (_, loc_calm) = ils_in_crosswind(envelope(), 0.0);
+    let (_, base_wind) = ils_in_crosswind(base(), 7.0);
+    let (_, base_calm) = ils_in_crosswind(base(), 0.0);
+    eprintln!(
+        "envelope GS {gs:.2} LOC {loc_calm:.2} -> {loc:.2} uA, baseline LOC {base_calm:.2} -> {base_wind:.2} uA"
+    );
+    assert!(
+        gs <= 2.0 && (loc - loc_calm).abs() <= 0.3,
+        "{gs} {loc} {loc_calm}"
+    );
+    assert!(base_wind - base_calm > 1.0, "{base_calm} {base_wind}");
 }

@@ -6,7 +6,7 @@
 //! their `[section]`, so they do not depend on the baseline's values (which are tuned
 //! elsewhere), only on its keys being the ones the control laws read.
 
-use autopilot::{AutopilotError, BASELINE_GAINS_TOML, GainSet, Schedule};
+use autopilot::{AutopilotError, BASELINE_GAINS_TOML, ENVELOPE_GAINS_TOML, GainSet, Schedule};
 use beaver_model::FileError;
 use proptest::prelude::*;
 
@@ -143,10 +143,38 @@ fn every_gain_and_limit_is_required_and_named_when_missing() {
         }
         checked += 1;
     }
-    // The reader takes 2 sampling settings, 23 scheduled gains, 2 intercept limits, the 4
-    // speed-protection settings and 12 limits; the baseline must hold all of them (a shorter
-    // list would weaken this silently).
-    assert_eq!(checked, 43, "{checked} keys checked");
+    // The reader takes 2 sampling settings, 23 scheduled gains, 2 intercept limits, the 2
+    // beam-filter frequencies, the 4 speed-protection settings and 12 limits; the baseline
+    // must hold all of them (a shorter list would weaken this silently).
+    assert_eq!(checked, 45, "{checked} keys checked");
+}
+
+#[test]
+fn the_track_law_needs_its_gains_only_where_it_is_on() {
+    // The envelope set flies the localizer's track law: its two gains are required there.
+    for key in ["k_ydot", "k_phi_ydot"] {
+        let text = without_key(ENVELOPE_GAINS_TOML, "localizer", key);
+        assert_eq!(
+            parse(&text).unwrap_err(),
+            AutopilotError::MissingGain {
+                file: FILE.into(),
+                gain: format!("localizer.{key}")
+            }
+        );
+    }
+    // The baseline has the filter off and no track-law gains; a negative frequency is an
+    // error naming the key.
+    let set = parse(BASELINE_GAINS_TOML).unwrap();
+    assert_eq!(set.localizer_track.filter_radps, 0.0);
+    assert_eq!(set.glideslope.filter_radps, 0.0);
+    let text = with_value(BASELINE_GAINS_TOML, "glideslope", "filter_radps", "-0.1");
+    match parse(&text) {
+        Err(AutopilotError::InvalidGain { gain, line, .. }) => {
+            assert_eq!(gain, "glideslope.filter_radps");
+            assert_eq!(line, line_of(&text, "glideslope", "filter_radps"));
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
