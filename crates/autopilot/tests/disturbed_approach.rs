@@ -17,7 +17,7 @@
 //! 32/31 uA), a limitation of the baseline gains, not something this test hides.
 
 use atmosphere_turbulence::{Turbulence, TurbulenceConfig, TurbulenceIntensity, TurbulenceModel};
-use autopilot::{BASELINE_GAINS_TOML, GainSet, Scenario};
+use autopilot::{BASELINE_GAINS_TOML, ENVELOPE_GAINS_TOML, GainSet, Scenario};
 use beaver_model::AirMass;
 use radionav::IlsNoise;
 
@@ -30,9 +30,9 @@ struct Tracking {
     transitions: usize,
 }
 
-fn fly(seed: u64) -> Tracking {
+fn fly(seed: u64, gains_toml: &str) -> Tracking {
     let s = Scenario::ils_approach(45.0, 400.0, 13000.0, 1500.0, 30f64.to_radians(), 60.0).unwrap();
-    let gains = GainSet::from_toml_str(BASELINE_GAINS_TOML, "baseline.toml", "baseline").unwrap();
+    let gains = GainSet::from_toml_str(gains_toml, "gains.toml", "gains").unwrap();
     let mut ap = s.autopilot(gains);
     let config = TurbulenceConfig::mil8785c(
         TurbulenceModel::DrydenMil8785c,
@@ -101,7 +101,7 @@ fn fly(seed: u64) -> Tracking {
 #[test]
 fn in_turbulence_and_beam_noise_the_modes_latch_and_the_tracking_stays_within_bounds() {
     for seed in [1, 2] {
-        let t = fly(seed);
+        let t = fly(seed, BASELINE_GAINS_TOML);
         println!(
             "seed {seed}: GS rms {:.1} uA, LOC rms {:.1} uA (below 300 ft {:.1} uA), \
              {} transitions",
@@ -128,5 +128,28 @@ fn in_turbulence_and_beam_noise_the_modes_latch_and_the_tracking_stays_within_bo
             "seed {seed}: LOC rms low {}",
             t.loc_low_rms_ua
         );
+    }
+}
+
+#[test]
+fn the_envelope_sets_beam_inertial_filters_track_the_beams_closer_in_the_same_weather() {
+    // The same two approaches flown with the envelope set (beam-inertial filtered deviations,
+    // the LOC track law; design record section 7): it must latch the same way and track the
+    // localizer closer than the baseline, which follows the beam noise (measured below 300 m,
+    // LOC rms baseline 16.0 / 15.5 uA, envelope 9.6 / 10.8 uA; GS rms baseline 17.9 / 15.3,
+    // envelope 16.2 / 12.0 uA). Bounds: the envelope's LOC rms below 0.8 of the baseline's and
+    // its GS rms no worse (5 % allowed: the turbulence's share, which no filter takes away).
+    for seed in [1, 2] {
+        let (b, e) = (
+            fly(seed, BASELINE_GAINS_TOML),
+            fly(seed, ENVELOPE_GAINS_TOML),
+        );
+        println!(
+            "seed {seed}: LOC rms {:.1} -> {:.1} uA, GS rms {:.1} -> {:.1} uA",
+            b.loc_rms_ua, e.loc_rms_ua, b.gs_rms_ua, e.gs_rms_ua
+        );
+        assert_eq!((e.gs_couplings, e.loc_couplings, e.transitions), (1, 1, 2));
+        assert!(e.loc_rms_ua < 0.8 * b.loc_rms_ua, "seed {seed}");
+        assert!(e.gs_rms_ua < 1.05 * b.gs_rms_ua, "seed {seed}");
     }
 }
