@@ -634,6 +634,17 @@ impl Autopilot {
         clip(g.loc_k_phi_ydot * (ydot_c - ydot), -b, b).0
     }
 
+    /// PAH's integral gain: `ki_1_attitude` while PAH is the engaged symmetric mode (the
+    /// integrator alone then follows the elevator trim of the speed change at fixed power),
+    /// `ki_1` under the path modes (whose vertical-speed integral finds the trim).
+    fn pitch_integral_gain(&self, modes: ModeState, g: &Gains) -> f64 {
+        if modes.symmetric == SymmetricMode::Pah {
+            g.ki_1_attitude
+        } else {
+            g.ki_1
+        }
+    }
+
     /// The inner loops (PAH, RAH) from `out.pitch_ref_rad` and `out.bank_ref_rad`.
     fn inner(
         &self,
@@ -657,14 +668,15 @@ impl Autopilot {
         let turn0 = &self.turn_at_engagement;
         // PAH
         let e_theta = out.pitch_ref_rad - y.theta_rad;
-        let de_raw = s0[0] + g.k_theta * (e_theta + g.ki_1 * xc[XC_PITCH])
+        let ki_1 = self.pitch_integral_gain(modes, g);
+        let de_raw = s0[0] + g.k_theta * (e_theta + ki_1 * xc[XC_PITCH])
             - g.k_q * (y.q_radps - turn.q_tc_radps)
             + g.k_turn_elevator_rad * (turn.inv_cos_phi - turn0.inv_cos_phi)
             + speed_trim * g.k_speed_elevator * (v - self.engagement.measurements.airspeed_mps);
         let a = lim.elevator_authority_rad;
         let (de, de_clip) = clip(de_raw, s0[0] - a, s0[0] + a);
         out.xc_dot[XC_PITCH] = e_theta;
-        out.integrate[XC_PITCH] = may_integrate(de_clip, de_raw, de, g.k_theta * g.ki_1, e_theta)
+        out.integrate[XC_PITCH] = may_integrate(de_clip, de_raw, de, g.k_theta * ki_1, e_theta)
             && e_theta.abs() < lim.pitch_integrator_band_rad;
         // RAH
         let e_phi = out.bank_ref_rad - y.phi_rad;
@@ -797,7 +809,10 @@ impl Autopilot {
         let (pitch_lo, pitch_hi) = self.pitch_limits();
         let bound = |limit: f64, gain: f64| limit / gain.abs().max(1e-12);
         let b = [
-            bound(lim.elevator_authority_rad, g.k_theta * g.ki_1),
+            bound(
+                lim.elevator_authority_rad,
+                g.k_theta * self.pitch_integral_gain(self.modes.modes(), g),
+            ),
             bound(lim.aileron_authority_rad, g.k_phi * g.ki_2),
             bound(pitch_hi - pitch_lo, g.k_hdot * g.ki_hdot),
             bound(lim.climb_rate_max_mps, g.ki_d),

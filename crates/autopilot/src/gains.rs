@@ -54,6 +54,10 @@ pub struct PahGains {
     /// the trimmed elevator versus airspeed at the engagement power, so the attitude need not
     /// sag while the airspeed settles after an attitude change; PAH only).
     pub k_speed_elevator: Schedule,
+    /// `Ki_1` while PAH is the engaged symmetric mode [1/s] (designed here): then the pitch
+    /// integrator alone must follow the elevator trim of the speed change at fixed power; in
+    /// ALH, ALS and GS the vertical-speed integral finds the trim and `ki_1` applies.
+    pub ki_1_attitude: Schedule,
 }
 
 /// Roll attitude hold (RAH) with yaw damping and turn coordination, the inner loop of every
@@ -239,6 +243,7 @@ pub struct Gains {
     pub k_theta: f64,
     pub k_q: f64,
     pub ki_1: f64,
+    pub ki_1_attitude: f64,
     pub k_turn_elevator_rad: f64,
     pub k_speed_elevator: f64,
     pub k_phi: f64,
@@ -280,6 +285,7 @@ impl GainSet {
             k_theta: self.pah.k_theta.at(v),
             k_q: self.pah.k_q.at(v),
             ki_1: self.pah.ki_1.at(v),
+            ki_1_attitude: self.pah.ki_1_attitude.at(v),
             k_turn_elevator_rad: self.pah.k_turn_elevator_rad.at(v),
             k_speed_elevator: self.pah.k_speed_elevator.at(v),
             k_phi: self.rah.k_phi.at(v),
@@ -355,7 +361,7 @@ impl GainSet {
             ));
         }
         let pah = scheduled!(r, "pah", PahGains;
-            k_theta, k_q, ki_1, k_turn_elevator_rad, k_speed_elevator);
+            k_theta, k_q, ki_1, k_turn_elevator_rad, k_speed_elevator, ki_1_attitude);
         let rah = scheduled!(r, "rah", RahGains;
             k_phi, k_r, dar, drr, ki_2, k_turn_rudder, k_turn_aileron, k_beta);
         let altitude_select = scheduled!(r, "altitude_select", VerticalSpeedGains; k_hdot, ki_hdot);

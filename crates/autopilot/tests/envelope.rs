@@ -59,6 +59,24 @@ fn the_envelope_set_has_6_db_and_45_deg_at_every_actuator_over_35_to_55_mps() {
 }
 
 #[test]
+fn the_envelope_set_settles_a_pah_step_within_10_s_at_45_and_50_mps() {
+    // PAH 5 deg at fixed power: overshoot <= 15 %, 2 % settling <= 10 s. The speed decays by
+    // some 8 m/s and the elevator trim with it; PAH's own integral gain (`ki_1_attitude`,
+    // 1.2 / 1.29 1/s against the path modes' 0.5) and 3/4 of the trim slope fed forward follow
+    // it (measured at 600 m: 7.7 / 7.2 % and 8.1 / 8.3 s; with the former set 14.6 s at
+    // 45 m/s, 1500 m). Not met at 55 m/s (11.3..13.8 s) nor at 35..40 m/s (design record).
+    let g = envelope();
+    for v in [45.0, 50.0] {
+        let p = attitude_step(&g, AttitudeLoop::Pah, v, 600.0, 5.0).unwrap();
+        eprintln!("{v}: {p:?}");
+        assert!(
+            p.overshoot_pct <= 15.0 && p.settling_time_s <= 10.0,
+            "{v}: {p:?}"
+        );
+    }
+}
+
+#[test]
 fn the_envelope_set_meets_the_roll_and_heading_criteria_from_45_to_55_mps() {
     // RAH 20 deg: overshoot <= 15 %, 2 % settling <= 10 s, sideslip <= 2 deg (measured at
     // 600 m: <= 1.4 %, <= 3.4 s, <= 1.4 deg). Heading select 179 deg either way: overshoot
