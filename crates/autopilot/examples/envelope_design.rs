@@ -41,8 +41,19 @@ fn linear(gains: &GainSet) -> Result<(), Box<dyn std::error::Error>> {
             } else {
                 &ALTITUDES
             };
-            for &h in hs {
-                let s = linear_scenario(c, v, h, &LinearPoints::default())?;
+            // GS+LOC also with the autothrottle holding the speed (the approach flown with
+            // speed hold), which the back side of the drag curve below 42 m/s needs.
+            let throttles: &[bool] = if c == Configuration::GsLoc {
+                &[false, true]
+            } else {
+                &[false]
+            };
+            for (&h, &autothrottle) in hs
+                .iter()
+                .flat_map(|h| throttles.iter().map(move |t| (h, t)))
+            {
+                let mut s = linear_scenario(c, v, h, &LinearPoints::default())?;
+                s.autothrottle = autothrottle;
                 let ap = s.autopilot(gains.clone());
                 let an = analyse_loops(&s.aircraft, &s.x0, &s.u0, &ap, &s.actuators, &s.nav)?;
                 let re = an
@@ -62,8 +73,9 @@ fn linear(gains: &GainSet) -> Result<(), Box<dyn std::error::Error>> {
                     pm_min = pm_min.min(m.phase_margin_deg);
                 }
                 println!(
-                    "| {} | {v:.0} | {h:.0} | {} | {} | {} | {re:+.4} |",
+                    "| {}{} | {v:.0} | {h:.0} | {} | {} | {} | {re:+.4} |",
                     c.name(),
+                    if autothrottle { " (autothrottle)" } else { "" },
                     cell(0),
                     cell(1),
                     cell(2)

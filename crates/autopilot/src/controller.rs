@@ -328,6 +328,11 @@ impl Autopilot {
         self
     }
 
+    /// Whether the autothrottle is engaged.
+    pub fn autothrottle_engaged(&self) -> bool {
+        self.autothrottle_inhg.is_some()
+    }
+
     /// The autothrottle's manifold-pressure command of the last sample (`None`: off) [inHg].
     pub fn manifold_command_inhg(&self) -> Option<f64> {
         self.autothrottle_inhg.map(|_| self.last.manifold_cmd_inhg)

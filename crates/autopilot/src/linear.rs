@@ -14,6 +14,12 @@
 //! |L| < 1 (the smallest is reported). Closed-loop poles are the eigenvalues of the continuous
 //! closed loop (the design model, without the sampling).
 //!
+//! With the autothrottle engaged ([`Autopilot::with_autothrottle`]) the closed loop carries
+//! its speed hold too: one more state, the airspeed-error integral `x_v' = V_0 - V`, and the
+//! manifold pressure `delta p_z = -k_v delta V + ki_v x_v` into the plant's manifold-pressure
+//! column (small signals: the lever's rate limit and the engine's range are not modelled).
+//! The throttle is not a broken loop: the margins stay those of the three surfaces.
+//!
 //! The closed loop is also a [`LinearModel`] ([`LoopAnalysis::closed_loop_model`]) whose
 //! inputs are the pitch and bank references (`theta_ref`, `phi_ref`, by central differences
 //! of the laws) and whose outputs are all its states: the handling-qualities assessment
@@ -22,7 +28,7 @@
 use crate::controller::{Autopilot, ControllerState, N_XC, References};
 use crate::sim::{NavAids, measure};
 use crate::{Actuators, AutopilotError};
-use beaver_model::{Aircraft, Controls, STATE_KEYS, State, WindInput};
+use beaver_model::{Aircraft, Controls, STATE_KEYS, State, WindInput, cidx};
 use nalgebra::{Complex, DMatrix, DVector};
 use radionav::IlsNoiseSample;
 use trim_lin::{LinearModel, linearize};
@@ -62,6 +68,8 @@ pub struct LoopAnalysis {
     b_reference: [DVector<f64>; 2],
     /// Total phase-lag time of the digital implementation [s].
     lag_s: f64,
+    /// Whether the last state is the autothrottle's airspeed-error integral.
+    autothrottle: bool,
 }
 
 /// Input keys of [`LoopAnalysis::closed_loop_model`].
@@ -122,8 +130,12 @@ impl LoopAnalysis {
     pub fn closed_loop_model(&self) -> LinearModel {
         let n = self.a_closed.nrows();
         let mut state_names: Vec<String> = STATE_KEYS.iter().map(|s| s.to_string()).collect();
-        state_names.extend((12..n - N_XC).map(|i| format!("actuator_{}", i - 12)));
+        let nt = usize::from(self.autothrottle);
+        state_names.extend((12..n - N_XC - nt).map(|i| format!("actuator_{}", i - 12)));
         state_names.extend((0..N_XC).map(|i| format!("controller_{i}")));
+        if self.autothrottle {
+            state_names.push("autothrottle_integral_m".to_string());
+        }
         LinearModel {
             a: self.a_closed.clone(),
             b: DMatrix::from_columns(&self.b_reference),
@@ -150,11 +162,12 @@ pub fn analyse_loops(
     let plant = linearize(aircraft, x0, u0)?;
     let orders: Vec<usize> = actuators.channels.iter().map(|a| a.order()).collect();
     let na: usize = orders.iter().sum();
-    let n = 12 + na + N_XC;
+    let g = autopilot.gains().at(x0[0]);
+    let throttle = autopilot.autothrottle_engaged().then_some((g.k_v, g.ki_v));
+    let n = 12 + na + N_XC + usize::from(throttle.is_some());
     let xc0 = ControllerState::zeros();
     let modes = autopilot.modes();
     let refs = autopilot.references(0.0);
-    let g = autopilot.gains().at(x0[0]);
     let eval_with = |x: &State, xc: &ControllerState, refs: &References| {
         let (y, _) = measure(x, &WindInput::zeros(), nav, IlsNoiseSample::default());
         let o = autopilot.law(xc, &y, modes, refs, &g);
@@ -243,6 +256,16 @@ pub fn analyse_loops(
     for i in 0..3 {
         a += &b_break[i] * c_break[i].transpose();
     }
+    if let Some((k_v, ki_v)) = throttle {
+        // x_v' = V_0 - V; delta p_z = -k_v delta V + ki_v x_v (x[0] is the airspeed).
+        let it = n - 1;
+        a[(it, 0)] = -1.0;
+        for r in 0..12 {
+            let b = plant.b[(r, cidx::MANIFOLD_PRESSURE)];
+            a[(r, 0)] -= b * k_v;
+            a[(r, it)] += b * ki_v;
+        }
+    }
     let t = autopilot.sample_period_s();
     let lag_s = 0.5 * t
         + if autopilot.computational_delay() {
@@ -260,6 +283,7 @@ pub fn analyse_loops(
         c_break,
         b_reference,
         lag_s,
+        autothrottle: throttle.is_some(),
     };
     analysis.margins =
         std::array::from_fn(|i| loop_margins(CHANNELS[i], |w| analysis.loop_response(i, w)));

@@ -2,9 +2,11 @@
 //! design criteria: at every actuator break of every configuration and at every design-grid
 //! airspeed (35, 40, 45, 50, 55 m/s), GM >= 6 dB and PM >= 45 deg (MIL-F-9490D 3.1.3.6.1) and
 //! a stable closed loop, except GS+LOC at 35 and 40 m/s, where the 3 deg descent is on the back
-//! side of the drag curve and the speed diverges with the throttle fixed (real roots +0.030
-//! and +0.010 1/s, the same with every gain set: the path is flown by the elevator). Then the
-//! flight criteria the set meets at 45..55 m/s (the 35..40 m/s failures are in the record).
+//! side of the drag curve and the speed diverges with the throttle fixed (real roots +0.031
+//! and +0.010 1/s, the same with every gain set: the path is flown by the elevator); with the
+//! autothrottle in the loop these are stable too (last test). Then the flight criteria the set
+//! meets (PAH at 45..50 m/s, RAH and heading at 45..55 m/s, the ILS law in a crosswind, the
+//! speed protection); the failures are in the record.
 
 use atmosphere_turbulence::WindProfile;
 use autopilot::envelope::{
@@ -171,4 +173,43 @@ fn the_track_law_leaves_no_crosswind_standoff_on_the_localizer() {
         "{gs} {loc} {loc_calm}"
     );
     assert!(base_wind - base_calm > 1.0, "{base_calm} {base_wind}");
+}
+
+#[test]
+fn with_the_autothrottle_in_the_loop_the_back_side_approach_is_stable() {
+    // GS+LOC at 35 and 40 m/s: with the throttle fixed the speed diverges on the back side of
+    // the drag curve (real roots +0.031 and +0.010 1/s); the autothrottle's speed hold in the
+    // linear loop removes the root (largest real part <= 1e-4 1/s, the unused controller
+    // states' zeros) and leaves the surface margins as they were (within 0.5 deg; measured 0.3).
+    let g = envelope();
+    for v in [35.0, 40.0] {
+        let mut s =
+            linear_scenario(Configuration::GsLoc, v, 0.0, &LinearPoints::default()).unwrap();
+        let fixed = {
+            let ap = s.autopilot(g.clone());
+            analyse_loops(&s.aircraft, &s.x0, &s.u0, &ap, &s.actuators, &s.nav).unwrap()
+        };
+        s.autothrottle = true;
+        let ap = s.autopilot(g.clone());
+        let held = analyse_loops(&s.aircraft, &s.x0, &s.u0, &ap, &s.actuators, &s.nav).unwrap();
+        let re =
+            |an: &autopilot::LoopAnalysis| an.poles.iter().map(|p| p.re).fold(f64::MIN, f64::max);
+        eprintln!(
+            "{v}: fixed {:+.4}, autothrottle {:+.5}",
+            re(&fixed),
+            re(&held)
+        );
+        assert!(re(&fixed) > 5e-3 && re(&held) < 1e-4, "{v}");
+        assert_eq!(held.a_closed.nrows(), fixed.a_closed.nrows() + 1);
+        for (m, m0) in held.margins.iter().zip(&fixed.margins) {
+            assert!(
+                m.gain_margin_db >= 6.0 && m.phase_margin_deg >= 45.0,
+                "{v}: {m:?}"
+            );
+            assert!(
+                (m.phase_margin_deg - m0.phase_margin_deg).abs() < 0.5,
+                "{v}: {m:?} {m0:?}"
+            );
+        }
+    }
 }
