@@ -255,6 +255,23 @@ fn may_integrate(clipped: bool, unclipped: f64, limited: f64, gain: f64, error: 
     !clipped || (unclipped - limited) * gain * error < 0.0
 }
 
+/// One beam's complementary filter ([`crate::beam_filter`]): the derivatives of its
+/// estimate `xc[i]` and rate bias `xc[i + 1]` from the beam deviation `beam_m` [m] (used if
+/// `valid`), the inertial rate [m/s] and the filter frequency `w` [rad/s], into `out`.
+fn filter_beam(
+    xc: &ControllerState,
+    i: usize,
+    beam_m: f64,
+    valid: bool,
+    rate_mps: f64,
+    w: f64,
+    out: &mut LawOutput,
+) {
+    let (dx, db) = beam_filter::derivatives(xc[i], xc[i + 1], beam_m, valid, rate_mps, w);
+    out.xc_dot[i] = dx;
+    out.xc_dot[i + 1] = db;
+}
+
 /// The Beaver autopilot: gain set, engagement condition, mode logic and the digital
 /// controller's memory. [`Autopilot::step`] is allocation-free.
 #[derive(Debug, Clone)]
@@ -497,21 +514,17 @@ impl Autopilot {
                 // The path's own descent rate, and the deviation flown: the raw beam, or the
                 // beam-inertial filtered one (then on the ground speed, which gusts leave alone).
                 let (path_rate, d) = if w > 0.0 {
-                    let (along, _) = runway_velocity(
-                        y.velocity_north_mps,
-                        y.velocity_east_mps,
-                        self.courses.runway_heading_rad,
-                    );
-                    let (dx, db) = beam_filter::derivatives(
-                        xc[XC_GS_FILTER],
-                        xc[XC_GS_BIAS],
+                    let (along, _) = self.runway_velocity(y);
+                    let rate = y.climb_rate_mps + along * gamma.tan();
+                    filter_beam(
+                        xc,
+                        XC_GS_FILTER,
                         beam,
                         y.glideslope.valid,
-                        y.climb_rate_mps + along * gamma.tan(),
+                        rate,
                         w,
+                        &mut out,
                     );
-                    out.xc_dot[XC_GS_FILTER] = dx;
-                    out.xc_dot[XC_GS_BIAS] = db;
                     (-along * gamma.tan(), xc[XC_GS_FILTER])
                 } else {
                     (-y.airspeed_mps * gamma.sin(), beam)
@@ -592,6 +605,15 @@ impl Autopilot {
         out
     }
 
+    /// The ground velocity along and to the right of the runway [m/s].
+    fn runway_velocity(&self, y: &Measurements) -> (f64, f64) {
+        runway_velocity(
+            y.velocity_north_mps,
+            y.velocity_east_mps,
+            self.courses.runway_heading_rad,
+        )
+    }
+
     /// LOC's track law (designed here; the envelope set): the cross-track deviation `y`
     /// (right of the centreline) and its rate come from the beam-inertial filter
     /// ([`crate::beam_filter`]), and
@@ -617,21 +639,9 @@ impl Autopilot {
         let lim = &self.gains.limits;
         let beam = &y.localizer;
         let beam_m = if beam.valid { beam.deviation_m() } else { 0.0 };
-        let (along, right) = runway_velocity(
-            y.velocity_north_mps,
-            y.velocity_east_mps,
-            self.courses.runway_heading_rad,
-        );
-        let (dx, db) = beam_filter::derivatives(
-            xc[XC_LOC_FILTER],
-            xc[XC_LOC_BIAS],
-            beam_m,
-            beam.valid,
-            right,
-            self.gains.localizer_track.filter_radps,
-        );
-        out.xc_dot[XC_LOC_FILTER] = dx;
-        out.xc_dot[XC_LOC_BIAS] = db;
+        let (along, right) = self.runway_velocity(y);
+        let w = self.gains.localizer_track.filter_radps;
+        filter_beam(xc, XC_LOC_FILTER, beam_m, beam.valid, right, w, out);
         let rate_max = along.hypot(right) * self.gains.localizer.intercept_max_rad.sin();
         let ydot_c = -clip(g.loc_k_ydot * xc[XC_LOC_FILTER], -rate_max, rate_max).0;
         let ydot = right + xc[XC_LOC_BIAS];
