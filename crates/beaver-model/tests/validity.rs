@@ -71,9 +71,12 @@ fn validity_ranges_come_from_the_aircraft_data() {
     assert_eq!(ranges[1].2, 20f64.to_radians());
     // A file with a reversed alpha range is refused naming the key.
     let text = include_str!("../data/beaver.toml")
-        .replace("valid_alpha_max_deg = 20.0", "valid_alpha_max_deg = -10.0");
+        .replace("alpha_deg = [-5.0, 20.0]", "alpha_deg = [-5.0, -10.0]");
     let e = AircraftData::from_toml_str(&text, "reversed.toml").unwrap_err();
-    assert!(e.to_string().contains("valid_alpha_max_deg"), "{e}");
+    assert!(
+        e.to_string().contains("aerodynamics.validity.alpha_deg"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -116,15 +119,13 @@ fn a_flight_below_the_ground_stops() {
 fn inputs_beyond_the_aircraft_limits_are_refused_naming_the_input() {
     let (_, trim) = cr4520();
     let limits = AircraftData::beaver_fdc().limits;
+    let held = |signals| InputSchedule { trim, signals };
     for (signal, channel) in [
         (step(Channel::EngineSpeed, -5000.0), "engine_speed"),
         (step(Channel::ManifoldPressure, 100.0), "manifold_pressure"),
         (step(Channel::Elevator, -90.0), "elevator"),
     ] {
-        let schedule = InputSchedule {
-            trim,
-            signals: vec![step(Channel::Aileron, 1.0), signal],
-        };
+        let schedule = held(vec![step(Channel::Aileron, 1.0), signal]);
         let e = schedule.check_limits(&limits, 10.0).unwrap_err();
         let ModelError::InputOutsideLimits {
             index, channel: c, ..
@@ -144,32 +145,29 @@ fn inputs_beyond_the_aircraft_limits_are_refused_naming_the_input() {
         duration_s: 1.0,
         ..step(Channel::Elevator, 5.0)
     };
-    let schedule = InputSchedule {
-        trim,
-        signals: vec![late, doublet],
-    };
+    let schedule = held(vec![late, doublet]);
     schedule.check_limits(&limits, 10.0).unwrap();
     // Two steps that add up beyond the limit are refused; a sine counts with its amplitude.
-    let schedule = InputSchedule {
-        trim,
-        signals: vec![
-            step(Channel::EngineSpeed, 300.0),
-            InputSignal {
-                start_s: 2.0,
-                ..step(Channel::EngineSpeed, 300.0)
-            },
-        ],
+    let schedule = held(vec![
+        step(Channel::EngineSpeed, 300.0),
+        InputSignal {
+            start_s: 2.0,
+            ..step(Channel::EngineSpeed, 300.0)
+        },
+    ]);
+    // The error names the first time beyond the limit (the second step's start), not the
+    // end of the flight, where the sum is beyond it too.
+    let e = schedule.check_limits(&limits, 10.0).unwrap_err();
+    let ModelError::InputOutsideLimits { time_s, .. } = e else {
+        panic!("expected InputOutsideLimits, got {e}");
     };
-    assert!(schedule.check_limits(&limits, 10.0).is_err());
+    assert_eq!(time_s, 2.0, "{e}");
     let sine = InputSignal {
         shape: Shape::Sine,
         duration_s: 4.0,
         ..step(Channel::EngineSpeed, 600.0)
     };
-    let schedule = InputSchedule {
-        trim,
-        signals: vec![sine],
-    };
+    let schedule = held(vec![sine]);
     assert!(schedule.check_limits(&limits, 10.0).is_err());
 }
 
