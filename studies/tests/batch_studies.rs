@@ -73,10 +73,10 @@ fn monte_carlo_is_the_same_on_any_threads_and_shards_and_follows_the_seed() {
     let partial = shards[0].join("ils-monte-carlo/partial-1-of-3.json");
     let mut p: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&partial).unwrap()).unwrap();
-    assert_eq!(p["gain_set"], "baseline");
+    assert_eq!(p["gain_set"], "envelope");
     let manifest: serde_json::Value =
         serde_json::from_slice(&std::fs::read(merged.join("manifest.json")).unwrap()).unwrap();
-    assert_eq!(manifest["studies"][0]["gain_set"], "baseline", "{manifest}");
+    assert_eq!(manifest["studies"][0]["gain_set"], "envelope", "{manifest}");
     // The merge aggregates the shards' results, it does not fly the approaches again: a
     // crosswind edited in a partial file shows in the merged table.
     p["runs"][0][1]["crosswind_mps"] = serde_json::json!(99.25);
@@ -99,7 +99,7 @@ fn monte_carlo_is_the_same_on_any_threads_and_shards_and_follows_the_seed() {
     assert!(
         err.contains("different gain sets")
             && err.contains("`damped`")
-            && err.contains("`baseline`"),
+            && err.contains("`envelope`"),
         "{err}"
     );
     // The numbers are sane and another seed draws other approaches.

@@ -185,13 +185,9 @@ fn with_the_autothrottle_in_the_loop_the_back_side_approach_is_stable() {
     for v in [35.0, 40.0] {
         let mut s =
             linear_scenario(Configuration::GsLoc, v, 0.0, &LinearPoints::default()).unwrap();
-        let fixed = {
-            let ap = s.autopilot(g.clone());
-            analyse_loops(&s.aircraft, &s.x0, &s.u0, &ap, &s.actuators, &s.nav).unwrap()
-        };
+        let fixed = s.loop_analysis(g.clone()).unwrap();
         s.autothrottle = true;
-        let ap = s.autopilot(g.clone());
-        let held = analyse_loops(&s.aircraft, &s.x0, &s.u0, &ap, &s.actuators, &s.nav).unwrap();
+        let held = s.loop_analysis(g.clone()).unwrap();
         let re =
             |an: &autopilot::LoopAnalysis| an.poles.iter().map(|p| p.re).fold(f64::MIN, f64::max);
         eprintln!(
