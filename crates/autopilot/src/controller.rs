@@ -9,8 +9,11 @@
 //!
 //! Controller states `xc`: [`XC_PITCH`] = integral of the pitch error, [`XC_ROLL`] = of the bank
 //! error, [`XC_CLIMB`] = of the climb-rate error, [`XC_GLIDE`] = of the glide-path deviation,
-//! [`XC_TRACK`] = of the cross-track deviation.
+//! [`XC_TRACK`] = of the cross-track deviation; [`XC_GS_FILTER`], [`XC_GS_BIAS`],
+//! [`XC_LOC_FILTER`], [`XC_LOC_BIAS`] = the beam-inertial complementary filters' estimates of
+//! the glide-path and cross-track deviations and their rate biases ([`crate::beam_filter`]).
 
+use crate::beam_filter::{self, runway_velocity};
 use crate::gains::{GainSet, Gains};
 use crate::modes::{
     AsymmetricMode, Mode, ModeController, ModeState, SwitchSignals, SymmetricMode, Transition,
@@ -19,7 +22,7 @@ use nalgebra::SVector;
 use std::f64::consts::PI;
 
 /// Number of controller states.
-pub const N_XC: usize = 5;
+pub const N_XC: usize = 9;
 /// Index of the pitch-error integral in `xc`.
 pub const XC_PITCH: usize = 0;
 /// Index of the bank-error integral.
@@ -30,6 +33,14 @@ pub const XC_CLIMB: usize = 2;
 pub const XC_GLIDE: usize = 3;
 /// Index of the cross-track-deviation integral.
 pub const XC_TRACK: usize = 4;
+/// Index of the filtered glide-path deviation [m].
+pub const XC_GS_FILTER: usize = 5;
+/// Index of the glide-path filter's rate bias [m/s].
+pub const XC_GS_BIAS: usize = 6;
+/// Index of the filtered cross-track deviation [m].
+pub const XC_LOC_FILTER: usize = 7;
+/// Index of the cross-track filter's rate bias [m/s].
+pub const XC_LOC_BIAS: usize = 8;
 
 /// Controller state vector.
 pub type ControllerState = SVector<f64, N_XC>;
@@ -79,6 +90,10 @@ pub struct Measurements {
     pub altitude_m: f64,
     /// Rate of climb [m/s].
     pub climb_rate_mps: f64,
+    /// Ground velocity, north component [m/s].
+    pub velocity_north_mps: f64,
+    /// Ground velocity, east component [m/s].
+    pub velocity_east_mps: f64,
     /// Glideslope.
     pub glideslope: Beam,
     /// Localizer.
@@ -240,6 +255,23 @@ fn may_integrate(clipped: bool, unclipped: f64, limited: f64, gain: f64, error: 
     !clipped || (unclipped - limited) * gain * error < 0.0
 }
 
+/// One beam's complementary filter ([`crate::beam_filter`]): the derivatives of its
+/// estimate `xc[i]` and rate bias `xc[i + 1]` from the beam deviation `beam_m` [m] (used if
+/// `valid`), the inertial rate [m/s] and the filter frequency `w` [rad/s], into `out`.
+fn filter_beam(
+    xc: &ControllerState,
+    i: usize,
+    beam_m: f64,
+    valid: bool,
+    rate_mps: f64,
+    w: f64,
+    out: &mut LawOutput,
+) {
+    let (dx, db) = beam_filter::derivatives(xc[i], xc[i + 1], beam_m, valid, rate_mps, w);
+    out.xc_dot[i] = dx;
+    out.xc_dot[i + 1] = db;
+}
+
 /// The Beaver autopilot: gain set, engagement condition, mode logic and the digital
 /// controller's memory. [`Autopilot::step`] is allocation-free.
 #[derive(Debug, Clone)]
@@ -311,6 +343,11 @@ impl Autopilot {
     pub fn with_autothrottle(mut self, range_inhg: (f64, f64)) -> Self {
         self.autothrottle_inhg = Some(range_inhg);
         self
+    }
+
+    /// Whether the autothrottle is engaged.
+    pub fn autothrottle_engaged(&self) -> bool {
+        self.autothrottle_inhg.is_some()
     }
 
     /// The autothrottle's manifold-pressure command of the last sample (`None`: off) [inHg].
@@ -467,18 +504,36 @@ impl Autopilot {
             }
             SymmetricMode::Als => Some(clip(refs.climb_rate_mps, -hdot_max, hdot_max).0),
             SymmetricMode::GsCoupled => {
-                let d = if y.glideslope.valid {
+                let beam = if y.glideslope.valid {
                     y.glideslope.deviation_m()
                 } else {
                     0.0
                 };
-                let raw = -y.airspeed_mps * self.courses.glide_path_rad.sin()
-                    - g.k_d * d
-                    - g.ki_d * xc[XC_GLIDE];
+                let gamma = self.courses.glide_path_rad;
+                let w = self.gains.glideslope.filter_radps;
+                // The path's own descent rate, and the deviation flown: the raw beam, or the
+                // beam-inertial filtered one (then on the ground speed, which gusts leave alone).
+                let (path_rate, d) = if w > 0.0 {
+                    let (along, _) = self.runway_velocity(y);
+                    let rate = y.climb_rate_mps + along * gamma.tan();
+                    filter_beam(
+                        xc,
+                        XC_GS_FILTER,
+                        beam,
+                        y.glideslope.valid,
+                        rate,
+                        w,
+                        &mut out,
+                    );
+                    (-along * gamma.tan(), xc[XC_GS_FILTER])
+                } else {
+                    (-y.airspeed_mps * gamma.sin(), beam)
+                };
+                let raw = path_rate - g.k_d * d - g.ki_d * xc[XC_GLIDE];
                 let (c, clipped) = clip(raw, -hdot_max, hdot_max);
                 out.xc_dot[XC_GLIDE] = d;
                 out.integrate[XC_GLIDE] =
-                    may_integrate(clipped, raw, c, -g.ki_d, d) && y.glideslope.valid;
+                    may_integrate(clipped, raw, c, -g.ki_d, d) && (y.glideslope.valid || w > 0.0);
                 Some(c)
             }
         };
@@ -534,16 +589,75 @@ impl Autopilot {
                 &mut out,
             )),
         };
+        let b = lim.bank_max_rad - lim.bank_margin_rad;
+        let track = &self.gains.localizer_track;
         out.bank_ref_rad = match heading_ref {
+            _ if modes.asymmetric == AsymmetricMode::LocCoupled && track.filter_radps > 0.0 => {
+                self.track_law(xc, y, g, &mut out)
+            }
             None => refs.bank_rad,
             Some(psi_ref) => {
                 out.heading_ref_rad = psi_ref;
-                let b = lim.bank_max_rad - lim.bank_margin_rad;
                 clip(g.k_psi * wrap_pi(psi_ref - y.psi_rad), -b, b).0
             }
         };
         self.inner(xc, y, modes, &mut out, g);
         out
+    }
+
+    /// The ground velocity along and to the right of the runway [m/s].
+    fn runway_velocity(&self, y: &Measurements) -> (f64, f64) {
+        runway_velocity(
+            y.velocity_north_mps,
+            y.velocity_east_mps,
+            self.courses.runway_heading_rad,
+        )
+    }
+
+    /// LOC's track law (designed here; the envelope set): the cross-track deviation `y`
+    /// (right of the centreline) and its rate come from the beam-inertial filter
+    /// ([`crate::beam_filter`]), and
+    /// ```text
+    /// ydot_c  = -sat(k_ydot y_hat, V_g sin(intercept_max))
+    /// phi_ref = sat(k_phi_ydot (ydot_c - ydot_hat), bank_max - bank_margin)
+    /// ydot_hat = V_g,right + b_hat
+    /// ```
+    /// The rate is the ground track's, so a steady crosswind leaves no standoff: the
+    /// aircraft crabs into it without a heading error to hold (the heading law needs
+    /// `V_w / (V k_y)` of deviation, 80 m at 7 m/s and 45 m/s, until its integral takes
+    /// over). In the linear range it is `phi_ref = -k_phi_ydot (k_ydot y + ydot)`, with
+    /// `ydot'' = g tan(phi)` a second-order path loop of `w_n^2 = g k_phi_ydot k_ydot`,
+    /// `2 zeta w_n = g k_phi_ydot` (Blakelock, *Automatic Control of Aircraft and Missiles*,
+    /// 2nd ed., section 5.6, the localizer loop written on cross-track rate).
+    fn track_law(
+        &self,
+        xc: &ControllerState,
+        y: &Measurements,
+        g: &Gains,
+        out: &mut LawOutput,
+    ) -> f64 {
+        let lim = &self.gains.limits;
+        let beam = &y.localizer;
+        let beam_m = if beam.valid { beam.deviation_m() } else { 0.0 };
+        let (along, right) = self.runway_velocity(y);
+        let w = self.gains.localizer_track.filter_radps;
+        filter_beam(xc, XC_LOC_FILTER, beam_m, beam.valid, right, w, out);
+        let rate_max = along.hypot(right) * self.gains.localizer.intercept_max_rad.sin();
+        let ydot_c = -clip(g.loc_k_ydot * xc[XC_LOC_FILTER], -rate_max, rate_max).0;
+        let ydot = right + xc[XC_LOC_BIAS];
+        let b = lim.bank_max_rad - lim.bank_margin_rad;
+        clip(g.loc_k_phi_ydot * (ydot_c - ydot), -b, b).0
+    }
+
+    /// PAH's integral gain: `ki_1_attitude` while PAH is the engaged symmetric mode (the
+    /// integrator alone then follows the elevator trim of the speed change at fixed power),
+    /// `ki_1` under the path modes (whose vertical-speed integral finds the trim).
+    fn pitch_integral_gain(&self, modes: ModeState, g: &Gains) -> f64 {
+        if modes.symmetric == SymmetricMode::Pah {
+            g.ki_1_attitude
+        } else {
+            g.ki_1
+        }
     }
 
     /// The inner loops (PAH, RAH) from `out.pitch_ref_rad` and `out.bank_ref_rad`.
@@ -569,14 +683,15 @@ impl Autopilot {
         let turn0 = &self.turn_at_engagement;
         // PAH
         let e_theta = out.pitch_ref_rad - y.theta_rad;
-        let de_raw = s0[0] + g.k_theta * (e_theta + g.ki_1 * xc[XC_PITCH])
+        let ki_1 = self.pitch_integral_gain(modes, g);
+        let de_raw = s0[0] + g.k_theta * (e_theta + ki_1 * xc[XC_PITCH])
             - g.k_q * (y.q_radps - turn.q_tc_radps)
             + g.k_turn_elevator_rad * (turn.inv_cos_phi - turn0.inv_cos_phi)
             + speed_trim * g.k_speed_elevator * (v - self.engagement.measurements.airspeed_mps);
         let a = lim.elevator_authority_rad;
         let (de, de_clip) = clip(de_raw, s0[0] - a, s0[0] + a);
         out.xc_dot[XC_PITCH] = e_theta;
-        out.integrate[XC_PITCH] = may_integrate(de_clip, de_raw, de, g.k_theta * g.ki_1, e_theta)
+        out.integrate[XC_PITCH] = may_integrate(de_clip, de_raw, de, g.k_theta * ki_1, e_theta)
             && e_theta.abs() < lim.pitch_integrator_band_rad;
         // RAH
         let e_phi = out.bank_ref_rad - y.phi_rad;
@@ -626,6 +741,20 @@ impl Autopilot {
             && tr.to == Mode::from(SymmetricMode::Alh)
         {
             self.altitude_target_m = self.modes.preselected_altitude_m();
+        }
+        // The beam-inertial filters start at coupling from the beam, with no rate bias.
+        for (tr, beam, i) in [
+            (switches[0], &y.glideslope, XC_GS_FILTER),
+            (switches[1], &y.localizer, XC_LOC_FILTER),
+        ] {
+            let coupled = [
+                SymmetricMode::GsCoupled.into(),
+                AsymmetricMode::LocCoupled.into(),
+            ];
+            if tr.is_some_and(|t| coupled.contains(&t.to)) {
+                self.xc[i] = if beam.valid { beam.deviation_m() } else { 0.0 };
+                self.xc[i + 1] = 0.0;
+            }
         }
         let refs = self.references(time_s);
         let modes = self.modes.modes();
@@ -695,7 +824,10 @@ impl Autopilot {
         let (pitch_lo, pitch_hi) = self.pitch_limits();
         let bound = |limit: f64, gain: f64| limit / gain.abs().max(1e-12);
         let b = [
-            bound(lim.elevator_authority_rad, g.k_theta * g.ki_1),
+            bound(
+                lim.elevator_authority_rad,
+                g.k_theta * self.pitch_integral_gain(self.modes.modes(), g),
+            ),
             bound(lim.aileron_authority_rad, g.k_phi * g.ki_2),
             bound(pitch_hi - pitch_lo, g.k_hdot * g.ki_hdot),
             bound(lim.climb_rate_max_mps, g.ki_d),
@@ -706,6 +838,10 @@ impl Autopilot {
                     .max(self.gains.vor_nav.intercept_max_rad),
                 g.loc_ki_y.max(g.nav_ki_y),
             ),
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::INFINITY,
         ];
         for (x, b) in self.xc.iter_mut().zip(b) {
             *x = x.clamp(-b, b);

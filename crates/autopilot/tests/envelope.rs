@@ -2,15 +2,19 @@
 //! design criteria: at every actuator break of every configuration and at every design-grid
 //! airspeed (35, 40, 45, 50, 55 m/s), GM >= 6 dB and PM >= 45 deg (MIL-F-9490D 3.1.3.6.1) and
 //! a stable closed loop, except GS+LOC at 35 and 40 m/s, where the 3 deg descent is on the back
-//! side of the drag curve and the speed diverges with the throttle fixed (real roots +0.030
-//! and +0.010 1/s, the same with every gain set: the path is flown by the elevator). Then the
-//! flight criteria the set meets at 45..55 m/s (the 35..40 m/s failures are in the record).
+//! side of the drag curve and the speed diverges with the throttle fixed (real roots +0.031
+//! and +0.010 1/s, the same with every gain set: the path is flown by the elevator); with the
+//! autothrottle in the loop these are stable too (last test). Then the flight criteria the set
+//! meets (PAH at 45..50 m/s, RAH and heading at 45..55 m/s, the ILS law in a crosswind, the
+//! speed protection); the failures are in the record.
 
+use atmosphere_turbulence::WindProfile;
 use autopilot::envelope::{
     AttitudeLoop, Configuration, LinearPoints, altitude_hold_turn, attitude_step,
     climb_beyond_power, heading_select, linear_scenario,
 };
-use autopilot::{GainSet, analyse_loops};
+use autopilot::{BASELINE_GAINS_TOML, GainSet, Scenario, analyse_loops};
+use beaver_model::AirMass;
 
 fn envelope() -> GainSet {
     GainSet::from_toml_str(
@@ -23,7 +27,7 @@ fn envelope() -> GainSet {
 
 #[test]
 fn the_envelope_set_has_6_db_and_45_deg_at_every_actuator_over_35_to_55_mps() {
-    // At 600 m; the design tool sweeps 300..3000 m (least GM 19.1 dB, least PM 47.4 deg).
+    // At 600 m; the design tool sweeps 300..3000 m (least GM 19.1 dB, least PM 46.9 deg).
     let g = envelope();
     let (mut gm_min, mut pm_min) = (f64::INFINITY, f64::INFINITY);
     for c in Configuration::ALL {
@@ -54,6 +58,24 @@ fn the_envelope_set_has_6_db_and_45_deg_at_every_actuator_over_35_to_55_mps() {
         }
     }
     eprintln!("least GM {gm_min:.2} dB, least PM {pm_min:.1} deg");
+}
+
+#[test]
+fn the_envelope_set_settles_a_pah_step_within_10_s_at_45_and_50_mps() {
+    // PAH 5 deg at fixed power: overshoot <= 15 %, 2 % settling <= 10 s. The speed decays by
+    // some 8 m/s and the elevator trim with it; PAH's own integral gain (`ki_1_attitude`,
+    // 1.2 / 1.29 1/s against the path modes' 0.5) and 3/4 of the trim slope fed forward follow
+    // it (measured at 600 m: 7.7 / 7.2 % and 8.1 / 8.3 s; with the former set 14.6 s at
+    // 45 m/s, 1500 m). Not met at 55 m/s (11.3..13.8 s) nor at 35..40 m/s (design record).
+    let g = envelope();
+    for v in [45.0, 50.0] {
+        let p = attitude_step(&g, AttitudeLoop::Pah, v, 600.0, 5.0).unwrap();
+        eprintln!("{v}: {p:?}");
+        assert!(
+            p.overshoot_pct <= 15.0 && p.settling_time_s <= 10.0,
+            "{v}: {p:?}"
+        );
+    }
 }
 
 #[test]
@@ -108,4 +130,82 @@ fn the_autothrottle_holds_the_height_in_a_low_speed_turn() {
     let held = altitude_hold_turn(&g, 40.0, 3000.0, 20.0, true).unwrap();
     eprintln!("fixed throttle {fixed:.2} m, autothrottle {held:.2} m");
     assert!(fixed > 5.0 && held <= 5.0, "{fixed} {held}");
+}
+
+/// Largest |GS| and |LOC| currents [uA] from 300 m to 60 m height of the benchmark approach
+/// (45 m/s, 13 km out, 1500 m left, 30 deg intercept) in a steady crosswind from the right.
+fn ils_in_crosswind(gains: GainSet, crosswind_mps: f64) -> (f64, f64) {
+    let s = Scenario::ils_approach(45.0, 400.0, 13000.0, 1500.0, 30f64.to_radians(), 60.0).unwrap();
+    let heading = s.nav.ils.unwrap().runway().heading_deg;
+    let mut air = AirMass::new(WindProfile::constant(crosswind_mps, heading + 90.0));
+    let mut ap = s.autopilot(gains);
+    let r = s
+        .fly_with(&mut ap, &mut |t, x| air.wind_input(t, x), None)
+        .unwrap();
+    assert!(r.stopped_early, "did not reach 60 m");
+    let (mut gs, mut loc) = (0.0f64, 0.0f64);
+    for ils in r.samples.iter().filter_map(|x| x.nav.ils) {
+        if (60.0..=300.0).contains(&ils.geometry.runway_frame.hf_m) {
+            gs = gs.max(ils.glideslope.current_ua.abs());
+            loc = loc.max(ils.localizer.current_ua.abs());
+        }
+    }
+    (gs, loc)
+}
+
+#[test]
+fn the_track_law_leaves_no_crosswind_standoff_on_the_localizer() {
+    // A 7 m/s crosswind (the Monte Carlo's largest) needs a 9 deg crab at 45 m/s. The heading
+    // law holds it with a deviation V_w / (V k_y) = 82 m after the capture, which its slow
+    // integral (k_y / ki_y = 48 s) then takes off; the envelope set's track law steers the
+    // ground track, so the crab costs no deviation. Measured from 300 to 60 m, calm -> 7 m/s
+    // crosswind: envelope LOC 0.65 -> 0.64 uA (GS 0.87); baseline LOC 0.33 -> 2.13 uA.
+    let base = || GainSet::from_toml_str(BASELINE_GAINS_TOML, "baseline.toml", "baseline").unwrap();
+    let (gs, loc) = ils_in_crosswind(envelope(), 7.0);
+    let (_, loc_calm) = ils_in_crosswind(envelope(), 0.0);
+    let (_, base_wind) = ils_in_crosswind(base(), 7.0);
+    let (_, base_calm) = ils_in_crosswind(base(), 0.0);
+    eprintln!(
+        "envelope GS {gs:.2} LOC {loc_calm:.2} -> {loc:.2} uA, baseline LOC {base_calm:.2} -> {base_wind:.2} uA"
+    );
+    assert!(
+        gs <= 2.0 && (loc - loc_calm).abs() <= 0.3,
+        "{gs} {loc} {loc_calm}"
+    );
+    assert!(base_wind - base_calm > 1.0, "{base_calm} {base_wind}");
+}
+
+#[test]
+fn with_the_autothrottle_in_the_loop_the_back_side_approach_is_stable() {
+    // GS+LOC at 35 and 40 m/s: with the throttle fixed the speed diverges on the back side of
+    // the drag curve (real roots +0.031 and +0.010 1/s); the autothrottle's speed hold in the
+    // linear loop removes the root (largest real part <= 1e-4 1/s, the unused controller
+    // states' zeros) and leaves the surface margins as they were (within 0.5 deg; measured 0.3).
+    let g = envelope();
+    for v in [35.0, 40.0] {
+        let mut s =
+            linear_scenario(Configuration::GsLoc, v, 0.0, &LinearPoints::default()).unwrap();
+        let fixed = s.loop_analysis(g.clone()).unwrap();
+        s.autothrottle = true;
+        let held = s.loop_analysis(g.clone()).unwrap();
+        let re =
+            |an: &autopilot::LoopAnalysis| an.poles.iter().map(|p| p.re).fold(f64::MIN, f64::max);
+        eprintln!(
+            "{v}: fixed {:+.4}, autothrottle {:+.5}",
+            re(&fixed),
+            re(&held)
+        );
+        assert!(re(&fixed) > 5e-3 && re(&held) < 1e-4, "{v}");
+        assert_eq!(held.a_closed.nrows(), fixed.a_closed.nrows() + 1);
+        for (m, m0) in held.margins.iter().zip(&fixed.margins) {
+            assert!(
+                m.gain_margin_db >= 6.0 && m.phase_margin_deg >= 45.0,
+                "{v}: {m:?}"
+            );
+            assert!(
+                (m.phase_margin_deg - m0.phase_margin_deg).abs() < 0.5,
+                "{v}: {m:?} {m0:?}"
+            );
+        }
+    }
 }
