@@ -537,34 +537,33 @@ impl Reader<'_> {
         }
     }
 
-    fn positive(&mut self, section: &str, key: &str) -> Result<f64, AutopilotError> {
+    /// The number at `section.key` if it is `> 0` (`sign` 1), `>= 0` (0) or `< 0` (-1); else
+    /// an error naming the requirement.
+    fn signed(&mut self, section: &str, key: &str, sign: i8) -> Result<f64, AutopilotError> {
         let v = self.get(section, key)?.clone();
         let x = self.number(section, key, &v)?;
-        if x > 0.0 {
+        let (ok, what) = match sign {
+            1 => (x > 0.0, "> 0"),
+            0 => (x >= 0.0, ">= 0"),
+            _ => (x < 0.0, "< 0"),
+        };
+        if ok {
             Ok(x)
         } else {
-            Err(self.invalid(section, key, &format!("must be > 0, got {x}")))
+            Err(self.invalid(section, key, &format!("must be {what}, got {x}")))
         }
+    }
+
+    fn positive(&mut self, section: &str, key: &str) -> Result<f64, AutopilotError> {
+        self.signed(section, key, 1)
     }
 
     fn non_negative(&mut self, section: &str, key: &str) -> Result<f64, AutopilotError> {
-        let v = self.get(section, key)?.clone();
-        let x = self.number(section, key, &v)?;
-        if x >= 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(section, key, &format!("must be >= 0, got {x}")))
-        }
+        self.signed(section, key, 0)
     }
 
     fn negative(&mut self, section: &str, key: &str) -> Result<f64, AutopilotError> {
-        let v = self.get(section, key)?.clone();
-        let x = self.number(section, key, &v)?;
-        if x < 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(section, key, &format!("must be < 0, got {x}")))
-        }
+        self.signed(section, key, -1)
     }
 
     fn flag(&mut self, section: &str, key: &str) -> Result<bool, AutopilotError> {
