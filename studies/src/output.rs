@@ -176,5 +176,6 @@ mod tests {
             .flatten()
             .map(|e| e.file_name());
         assert_eq!(names.count(), 2, "only big.csv and a-folder");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

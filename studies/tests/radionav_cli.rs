@@ -57,7 +57,7 @@ fn bad_positions_and_files_get_one_line_errors() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(err.contains(needle), "{err}");
     }
-    let dir = std::env::temp_dir().join(format!("radionav-cli-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("radionav-cli");
     std::fs::create_dir_all(&dir).unwrap();
     // A facility file that does not parse or validate: a one-line error naming the key.
     let rejects = |flag: &str, name: &str, text: &str, needle: &str| {

@@ -12,7 +12,8 @@ use studies::trim_options::TrimOptions;
 
 /// A fresh, empty temporary folder for this test.
 fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("turbulence-studies-{}-{tag}", std::process::id()));
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("turbulence-studies-{tag}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

@@ -369,7 +369,7 @@ fn values_are_read_in_the_documented_units() {
 
 #[test]
 fn load_names_the_path_and_defaults_the_name_to_the_stem() {
-    let dir = std::env::temp_dir().join(format!("autopilot-gain-files-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("autopilot-gain-files");
     std::fs::create_dir_all(&dir).unwrap();
     let missing = dir.join("does-not-exist.toml");
     match GainSet::load(&missing) {

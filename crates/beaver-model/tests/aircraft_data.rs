@@ -125,7 +125,7 @@ fn another_aircraft_is_another_file() {
         (heavy_v_dot / fdc_v_dot - 2288.231 / 2500.0).abs() < 1e-12,
         "V_dot {heavy_v_dot} vs {fdc_v_dot}"
     );
-    let path = std::env::temp_dir().join(format!("aircraft-{}.toml", std::process::id()));
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("aircraft-data-test.toml");
     std::fs::write(&path, BEAVER).unwrap();
     assert_eq!(
         AircraftData::load(&path).unwrap(),

@@ -178,7 +178,7 @@ fn vor_files_load_with_defaults_and_reject_bad_fields() {
 
 #[test]
 fn load_reads_files_and_names_missing_ones() {
-    let dir = std::env::temp_dir().join(format!("radionav-config-test-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("radionav-config-test");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("runway.toml");
     std::fs::write(&path, runway_with("heading_deg", "heading_deg = 270.5")).unwrap();

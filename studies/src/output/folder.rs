@@ -171,6 +171,7 @@ mod tests {
         assert!(live_partial.exists() && live_tmp.exists() && finished.exists());
         assert_eq!(temporary_pid("modes"), None);
         assert_eq!(temporary_pid(".lock"), None);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -193,6 +194,7 @@ mod tests {
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .collect();
         assert_eq!(names, ["modes"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -206,5 +208,6 @@ mod tests {
         assert!(matches!(other.try_lock(), Err(TryLockError::WouldBlock)));
         drop(first);
         other.try_lock().unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

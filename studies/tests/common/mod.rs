@@ -15,10 +15,11 @@ pub fn studies(args: &[&str]) -> Output {
 }
 
 /// A fresh, empty temporary folder `name` of this test file (tests run in parallel: each
-/// its own folders).
+/// its own folders), in Cargo's scratch folder for tests (`target/tmp`), so that runs replace
+/// their folders instead of leaving one set per run in the system's temporary folder.
 pub fn tempdir(name: &str) -> PathBuf {
     let group = env!("CARGO_CRATE_NAME");
-    let d = std::env::temp_dir().join(format!("studies-{group}-{name}-{}", std::process::id()));
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("studies-{group}-{name}"));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
