@@ -743,15 +743,21 @@ impl Autopilot {
             self.altitude_target_m = self.modes.preselected_altitude_m();
         }
         // The beam-inertial filters start at coupling from the beam, with no rate bias.
-        for (tr, beam, i) in [
-            (switches[0], &y.glideslope, XC_GS_FILTER),
-            (switches[1], &y.localizer, XC_LOC_FILTER),
+        for (tr, coupled, beam, i) in [
+            (
+                switches[0],
+                Mode::from(SymmetricMode::GsCoupled),
+                &y.glideslope,
+                XC_GS_FILTER,
+            ),
+            (
+                switches[1],
+                Mode::from(AsymmetricMode::LocCoupled),
+                &y.localizer,
+                XC_LOC_FILTER,
+            ),
         ] {
-            let coupled = [
-                SymmetricMode::GsCoupled.into(),
-                AsymmetricMode::LocCoupled.into(),
-            ];
-            if tr.is_some_and(|t| coupled.contains(&t.to)) {
+            if tr.is_some_and(|t| t.to == coupled) {
                 self.xc[i] = if beam.valid { beam.deviation_m() } else { 0.0 };
                 self.xc[i + 1] = 0.0;
             }

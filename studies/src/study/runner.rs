@@ -153,11 +153,21 @@ pub fn run_def(def: &StudyDef, ctx: &StudyContext) -> Result<StudyOutput, StudyE
     (kind.run)(&def.text, &call).map_err(|e| locate_setting(e, &def.text, &file))
 }
 
-/// A setting the autopilot or the trim refused, located in the study file (`pah-step.toml:12:
-/// `duration_s` must be ...`; the file alone when the value is a default the file does not
-/// write).
+/// A setting the kind, the autopilot or the trim refused, located in the study file
+/// (`pah-step.toml:12: `duration_s` must be ...`; the file alone when the value is a default
+/// the file does not write). Kinds name the study file and the dotted key
+/// ([`crate::base::Call::invalid`]); the line is found here, from the text already read.
 fn locate_setting(e: StudyError, text: &str, file: &str) -> StudyError {
     match e {
+        StudyError::Invalid {
+            context,
+            field,
+            message,
+        } if context == file => StudyError::Invalid {
+            context: crate::key_line(text, &field).map_or(context, |line| format!("{file}:{line}")),
+            field,
+            message,
+        },
         StudyError::Trim(trim_lin::TrimError::InvalidSpec { field, message }) => {
             match crate::error::key_named(text, field) {
                 Some((path, line)) => StudyError::Invalid {

@@ -202,22 +202,14 @@ impl Batch for Clearance<'_> {
     }
 }
 
-/// Checks the study file's grid and search settings (one-line errors with the file, line and
-/// key) and the cost before anything is flown.
-fn validate(p: &Params, file: &str) -> Result<(), StudyError> {
-    let text = std::fs::read_to_string(file).unwrap_or_default();
-    let invalid = |key: &str, message: String| StudyError::Invalid {
-        context: crate::key_line(&text, key)
-            .map_or_else(|| file.to_string(), |l| format!("{file}:{l}")),
-        field: key.into(),
-        message,
-    };
-    let aero = &::autopilot::Scenario::level(45.0, 1000.0, 0.0)?
-        .aircraft
-        .data()
+/// Checks the study file's grid and search settings (one-line errors with the file and key;
+/// the runner adds the line) and the cost before anything is flown.
+fn validate(p: &Params, call: &Call) -> Result<(), StudyError> {
+    let invalid = |key: &str, message: String| call.invalid(key, message);
+    let [vmin, vmax] = ::beaver_model::AircraftData::beaver_fdc()
         .aerodynamics
-        .clone();
-    let [vmin, vmax] = aero.validity.airspeed_mps;
+        .validity
+        .airspeed_mps;
     let list = |key: &str, v: &[f64], lo: f64, hi: f64, why: &str| {
         if v.is_empty() {
             return Err(invalid(
@@ -341,7 +333,7 @@ fn validate(p: &Params, file: &str) -> Result<(), StudyError> {
 /// Runs the study.
 pub fn run(p: &Params, call: &Call) -> Result<StudyOutput, StudyError> {
     let gains = load_gains(call.file, &p.gains, call.ctx)?;
-    validate(p, call.file)?;
+    validate(p, call)?;
     let c = Clearance {
         p,
         env: Env {

@@ -29,7 +29,7 @@ use ::autopilot::envelope::{
     AttitudeLoop, Configuration, LinearPoints, STEP_DURATION_S, STEP_TIME_S, altitude_hold_turn,
     altitude_select, attitude_step, heading_select, linear_scenario,
 };
-use ::autopilot::{G_MPS2, GainSet, analyse_loops};
+use ::autopilot::{G_MPS2, GainSet};
 use atmosphere_turbulence::TurbulenceConfig;
 use radionav::Category;
 use serde::{Deserialize, Serialize};
@@ -517,8 +517,7 @@ fn linear(
     let (mut re, mut gm, mut pm) = (f64::NEG_INFINITY, f64::INFINITY, f64::INFINITY);
     for &c in configurations {
         let s = linear_scenario(c, v, h, &LinearPoints::default())?;
-        let ap = s.autopilot(gains.clone());
-        let an = analyse_loops(&s.aircraft, &s.x0, &s.u0, &ap, &s.actuators, &s.nav)?;
+        let an = s.loop_analysis(gains.clone())?;
         re = an.poles.iter().map(|z| z.re).fold(re, f64::max);
         for m in &an.margins {
             gm = gm.min(m.gain_margin_db);
