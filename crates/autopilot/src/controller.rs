@@ -205,6 +205,16 @@ impl TurnTerms {
     }
 }
 
+/// How the trim moves with the climb rate at a flight condition (airspeed and altitude held):
+/// the plant gains of the autothrottle's total-energy feed-forward.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ClimbTrim {
+    /// Manifold-pressure change per climb-rate change [inHg/(m/s)].
+    pub manifold_inhg_per_mps: f64,
+    /// Elevator change per climb-rate change [rad/(m/s)].
+    pub elevator_rad_per_mps: f64,
+}
+
 /// The laws' outputs at one evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LawOutput {
@@ -230,6 +240,11 @@ pub struct LawOutput {
     pub low_speed_protection: bool,
     /// The autothrottle's manifold-pressure command (NaN when it is off) [inHg].
     pub manifold_cmd_inhg: f64,
+    /// The climb-rate change the pilot's reference demands over the engagement trim [m/s]
+    /// (the total-energy feed-forward's input): PAH's pitch step as a flight-path change at
+    /// the engagement airspeed, ALS's climb-rate step; 0 in ALH and GS, whose corrections
+    /// are left to the speed hold (design record step 19).
+    pub climb_rate_demand_mps: f64,
 }
 
 /// Wraps an angle to (-pi, pi].
@@ -296,6 +311,9 @@ pub struct Autopilot {
     approach_power_inhg: Option<f64>,
     /// Integral of the autothrottle's airspeed error [m].
     speed_integral_m: f64,
+    /// The trimmed manifold-pressure and elevator changes per climb-rate change at the
+    /// engagement condition (the total-energy feed-forward's plant gains; zero: none).
+    climb_trim: ClimbTrim,
     sample_period_s: f64,
     delay: bool,
     last: LawOutput,
@@ -331,6 +349,7 @@ impl Autopilot {
             autothrottle_inhg: None,
             approach_power_inhg: None,
             speed_integral_m: 0.0,
+            climb_trim: ClimbTrim::default(),
             last: LawOutput::default(),
         }
     }
@@ -355,6 +374,21 @@ impl Autopilot {
         self.autothrottle_inhg = Some(range_inhg);
         self.approach_power_inhg = approach_power_inhg;
         self
+    }
+
+    /// The total-energy feed-forward's plant gains ([`ClimbTrim`], from the trim at the
+    /// engagement condition, [`crate::Scenario::autopilot`]): with the autothrottle engaged,
+    /// the vertical mode's climb-rate demand moves the lever by `k_climb_power` times the
+    /// trimmed manifold-pressure change of that climb, and in PAH the elevator by the
+    /// trimmed elevator change of the same climb (the power's pitching moment).
+    pub fn with_climb_trim(mut self, climb_trim: ClimbTrim) -> Self {
+        self.climb_trim = climb_trim;
+        self
+    }
+
+    /// The total-energy feed-forward's plant gains.
+    pub fn climb_trim(&self) -> ClimbTrim {
+        self.climb_trim
     }
 
     /// Whether the autothrottle is engaged.
@@ -514,7 +548,12 @@ impl Autopilot {
                     .0,
                 )
             }
-            SymmetricMode::Als => Some(clip(refs.climb_rate_mps, -hdot_max, hdot_max).0),
+            SymmetricMode::Als => {
+                let c = clip(refs.climb_rate_mps, -hdot_max, hdot_max).0;
+                // The pilot's climb-rate step is the flight-path change demanded.
+                out.climb_rate_demand_mps = c - self.engagement.measurements.climb_rate_mps;
+                Some(c)
+            }
             SymmetricMode::GsCoupled => {
                 let beam = if y.glideslope.valid {
                     y.glideslope.deviation_m()
@@ -551,7 +590,15 @@ impl Autopilot {
         };
         let theta0 = self.engagement.measurements.theta_rad;
         out.pitch_ref_rad = match climb_cmd {
-            None => refs.pitch_rad,
+            None => {
+                // PAH's pitch step as a flight-path change at the engagement airspeed.
+                let m = &self.engagement.measurements;
+                let v0 = m.airspeed_mps.max(1.0);
+                let gamma0 = (m.climb_rate_mps / v0).clamp(-1.0, 1.0).asin();
+                out.climb_rate_demand_mps =
+                    v0 * ((gamma0 + refs.pitch_rad - theta0).sin() - gamma0.sin());
+                refs.pitch_rad
+            }
             Some(c) => {
                 out.climb_rate_cmd_mps = c;
                 let e = c - y.climb_rate_mps;
@@ -705,7 +752,11 @@ impl Autopilot {
         let de_raw = s0[0] + g.k_theta * (e_theta + ki_1 * xc[XC_PITCH])
             - g.k_q * (y.q_radps - turn.q_tc_radps)
             + g.k_turn_elevator_rad * (turn.inv_cos_phi - turn0.inv_cos_phi)
-            + speed_trim * g.k_speed_elevator * (v - self.engagement.measurements.airspeed_mps);
+            + speed_trim
+                * (g.k_speed_elevator * (v - self.engagement.measurements.airspeed_mps)
+                    + g.k_climb_power
+                        * self.climb_trim.elevator_rad_per_mps
+                        * out.climb_rate_demand_mps);
         let a = lim.elevator_authority_rad;
         let (de, de_clip) = clip(de_raw, s0[0] - a, s0[0] + a);
         out.xc_dot[XC_PITCH] = e_theta;
@@ -819,7 +870,12 @@ impl Autopilot {
                 Some(p) if modes.symmetric == SymmetricMode::GsCoupled => p,
                 _ => self.engagement.manifold_inhg,
             };
-            let raw = trim + g.k_v * e + g.ki_v * self.speed_integral_m;
+            let raw = trim
+                + g.k_v * e
+                + g.ki_v * self.speed_integral_m
+                + g.k_climb_power
+                    * self.climb_trim.manifold_inhg_per_mps
+                    * out.climb_rate_demand_mps;
             let (c, clipped) = clip(raw, lo, hi);
             if may_integrate(clipped, raw, c, g.ki_v, e) {
                 self.speed_integral_m += t_s * e;

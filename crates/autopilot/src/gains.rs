@@ -157,13 +157,23 @@ pub struct TrackGains {
 /// holding the speed (engaged with GS armed or coupled; its trim on the glide path is the
 /// approach power), or, when false, with the pilot's throttle (FDC's published autopilot);
 /// `altitude_hold_autothrottle_below_mps` likewise for ALH engaged below that airspeed (the
-/// back side of the drag curve, where a turn's drag at fixed throttle bleeds the speed).
+/// back side of the drag curve, where a turn's drag at fixed throttle bleeds the speed), and
+/// `pitch_hold_autothrottle` for PAH engaged at or above `pitch_hold_autothrottle_above_mps`.
+/// The autothrottle's total-energy feed-forward adds `k_climb_power (dp_z/dHdot)_trim
+/// Delta Hdot_ref` to the lever and, in PAH, `k_climb_power (d delta_e/dHdot)_trim Delta
+/// Hdot_ref` to the elevator: the trim change of the climb the pilot's reference demands
+/// (PAH: `V_0 (sin(gamma_0 + Delta theta_ref) - sin gamma_0)`; ALS: the climb-rate step),
+/// so the throttle leads the pitch instead of chasing the speed decay.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedGains {
     /// Autothrottle proportional gain [inHg/(m/s)].
     pub k_v: Schedule,
     /// Autothrottle integral gain [inHg/m].
     pub ki_v: Schedule,
+    /// Total-energy feed-forward of the autothrottle [-]: the fraction of the trimmed
+    /// manifold-pressure (and, in PAH, elevator) change of the climb the pilot's reference
+    /// demands that is added to the speed hold's command (0: a plain speed hold).
+    pub k_climb_power: Schedule,
     /// The floor speed of the low-speed protection [m/s] (above the model's 35 m/s).
     pub protection_speed_mps: f64,
     /// Slope of the protection's pitch ceiling [rad/(m/s)].
@@ -174,6 +184,12 @@ pub struct SpeedGains {
     /// ALH engaged below this airspeed [m/s] is flown with the autothrottle engaged (the
     /// flights and the linear analysis alike; 0: never, FDC's fixed throttle).
     pub altitude_hold_autothrottle_below_mps: f64,
+    /// Whether PAH is flown with the autothrottle engaged (the flights and the linear
+    /// analysis alike; false: FDC's fixed throttle), when engaged at or above
+    /// `pitch_hold_autothrottle_above_mps`.
+    pub pitch_hold_autothrottle: bool,
+    /// See `pitch_hold_autothrottle` [m/s].
+    pub pitch_hold_autothrottle_above_mps: f64,
 }
 
 /// Limiters (authority, attitude, rate); SI inside, degrees in the file.
@@ -283,6 +299,7 @@ pub struct Gains {
     pub loc_ki_ydot: f64,
     pub k_v: f64,
     pub ki_v: f64,
+    pub k_climb_power: f64,
 }
 
 /// A gain struct whose fields are read in order as the scheduled gains `table.<field>`.
@@ -326,6 +343,7 @@ impl GainSet {
             loc_ki_ydot: self.localizer_track.ki_ydot.at(v),
             k_v: self.speed.k_v.at(v),
             ki_v: self.speed.ki_v.at(v),
+            k_climb_power: self.speed.k_climb_power.at(v),
         }
     }
 
@@ -417,11 +435,15 @@ impl GainSet {
         let speed = SpeedGains {
             k_v: r.schedule("speed", "k_v")?,
             ki_v: r.schedule("speed", "ki_v")?,
+            k_climb_power: r.schedule("speed", "k_climb_power")?,
             protection_speed_mps: r.positive("speed", "protection_speed_mps")?,
             k_theta_v: r.positive("speed", "k_theta_v")?,
             approach_autothrottle: r.flag("speed", "approach_autothrottle")?,
             altitude_hold_autothrottle_below_mps: r
                 .non_negative("speed", "altitude_hold_autothrottle_below_mps")?,
+            pitch_hold_autothrottle: r.flag("speed", "pitch_hold_autothrottle")?,
+            pitch_hold_autothrottle_above_mps: r
+                .non_negative("speed", "pitch_hold_autothrottle_above_mps")?,
         };
         let deg = |r: &mut Reader, k: &str| r.positive("limits", k).map(f64::to_radians);
         let limits = Limits {

@@ -18,6 +18,8 @@
 //! its speed hold too: one more state, the airspeed-error integral `x_v' = V_0 - V`, and the
 //! manifold pressure `delta p_z = -k_v delta V + ki_v x_v` into the plant's manifold-pressure
 //! column (small signals: the lever's rate limit and the engine's range are not modelled).
+//! The total-energy feed-forward (`k_climb_power`) acts on the pilot's reference only, so it
+//! enters the reference inputs of [`LoopAnalysis::closed_loop_model`], not the loops.
 //! The throttle is not a broken loop: the margins stay those of the three surfaces.
 //!
 //! The closed loop is also a [`LinearModel`] ([`LoopAnalysis::closed_loop_model`]) whose
@@ -164,6 +166,8 @@ pub fn analyse_loops(
     let na: usize = orders.iter().sum();
     let g = autopilot.gains().at(x0[0]);
     let throttle = autopilot.autothrottle_engaged().then_some((g.k_v, g.ki_v));
+    // The total-energy feed-forward's gain on the climb-rate demand [inHg/(m/s)].
+    let k_demand = g.k_climb_power * autopilot.climb_trim().manifold_inhg_per_mps;
     let n = 12 + na + N_XC + usize::from(throttle.is_some());
     let xc0 = ControllerState::zeros();
     let modes = autopilot.modes();
@@ -171,13 +175,14 @@ pub fn analyse_loops(
     let eval_with = |x: &State, xc: &ControllerState, refs: &References| {
         let (y, _) = measure(x, &WindInput::zeros(), nav, IlsNoiseSample::default());
         let o = autopilot.law(xc, &y, modes, refs, &g);
-        let mut v = DVector::zeros(N_XC + 3);
+        let mut v = DVector::zeros(N_XC + 4);
         for i in 0..N_XC {
             v[i] = o.xc_dot[i];
         }
         for i in 0..3 {
             v[N_XC + i] = o.unlimited_commands_rad[i];
         }
+        v[N_XC + 3] = o.climb_rate_demand_mps;
         v
     };
     let eval = |x: &State, xc: &ControllerState| eval_with(x, xc, &refs);
@@ -196,7 +201,7 @@ pub fn analyse_loops(
     });
     // Central differences of the laws (piecewise linear in the controller states, smooth in
     // the aircraft states away from the limits).
-    let mut jx = DMatrix::zeros(N_XC + 3, 12);
+    let mut jx = DMatrix::zeros(N_XC + 4, 12);
     for j in 0..12 {
         let h = if j == 0 || j >= 9 { 1e-3 } else { 1e-6 };
         let (mut xp, mut xm) = (*x0, *x0);
@@ -204,7 +209,7 @@ pub fn analyse_loops(
         xm[j] -= h;
         jx.set_column(j, &((eval(&xp, &xc0) - eval(&xm, &xc0)) / (2.0 * h)));
     }
-    let mut jc = DMatrix::zeros(N_XC + 3, N_XC);
+    let mut jc = DMatrix::zeros(N_XC + 4, N_XC);
     for j in 0..N_XC {
         let h = 1e-4;
         let (mut cp, mut cm) = (xc0, xc0);
@@ -257,13 +262,19 @@ pub fn analyse_loops(
         a += &b_break[i] * c_break[i].transpose();
     }
     if let Some((k_v, ki_v)) = throttle {
-        // x_v' = V_0 - V; delta p_z = -k_v delta V + ki_v x_v (x[0] is the airspeed).
+        // x_v' = V_0 - V; delta p_z = -k_v delta V + ki_v x_v (x[0] is the airspeed), and the
+        // total-energy feed-forward of the pitch reference into the reference input.
         let it = n - 1;
         a[(it, 0)] = -1.0;
         for r in 0..12 {
             let b = plant.b[(r, cidx::MANIFOLD_PRESSURE)];
             a[(r, 0)] -= b * k_v;
             a[(r, it)] += b * ki_v;
+        }
+        for (bref, j) in b_reference.iter_mut().zip(&jr) {
+            for r in 0..12 {
+                bref[r] += plant.b[(r, cidx::MANIFOLD_PRESSURE)] * k_demand * j[N_XC + 3];
+            }
         }
     }
     let t = autopilot.sample_period_s();

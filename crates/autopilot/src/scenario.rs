@@ -1,7 +1,7 @@
 //! Flight scenarios shared by the tests, the benchmark and the studies: a trimmed start, the
 //! radio facilities, the initial modes and the pilot's inputs.
 
-use crate::controller::{Autopilot, Courses, ReferenceSteps};
+use crate::controller::{Autopilot, ClimbTrim, Courses, ReferenceSteps};
 use crate::gains::GainSet;
 use crate::modes::{AsymmetricMode, ModeState, SymmetricMode};
 use crate::sim::{
@@ -191,7 +191,9 @@ impl Scenario {
     /// The autopilot engaged at the scenario's start with `gains`, with the autothrottle when
     /// the scenario asks for it or when it starts on an ILS approach (GS armed or coupled) and
     /// the gain set flies approaches with it (`[speed] approach_autothrottle`), or when it
-    /// starts in ALH below the set's `altitude_hold_autothrottle_below_mps`: the one place
+    /// starts in ALH below the set's `altitude_hold_autothrottle_below_mps`, or in PAH when
+    /// the set flies PAH with it (`pitch_hold_autothrottle`, from
+    /// `pitch_hold_autothrottle_above_mps` up): the one place
     /// that decides, so the flights and the linear analysis ([`Scenario::loop_analysis`]) of
     /// a scenario see the same loop.
     pub fn autopilot(&self, gains: GainSet) -> Autopilot {
@@ -201,7 +203,11 @@ impl Scenario {
             SymmetricMode::Alh => {
                 self.x0[idx::AIRSPEED] < speed.altitude_hold_autothrottle_below_mps
             }
-            SymmetricMode::Pah | SymmetricMode::Als => false,
+            SymmetricMode::Pah => {
+                speed.pitch_hold_autothrottle
+                    && self.x0[idx::AIRSPEED] >= speed.pitch_hold_autothrottle_above_mps
+            }
+            SymmetricMode::Als => false,
         };
         let ap = Autopilot::new(
             gains,
@@ -213,13 +219,37 @@ impl Scenario {
         );
         if self.autothrottle || set_flies_it {
             let l = &self.aircraft.data().limits;
-            ap.with_autothrottle(
+            let ap = ap.with_autothrottle(
                 (l.manifold_pressure_min_inhg, l.manifold_pressure_max_inhg),
                 self.pilot.approach_inhg,
-            )
+            );
+            match self.climb_trim() {
+                Some(c) => ap.with_climb_trim(c),
+                None => ap,
+            }
         } else {
             ap
         }
+    }
+
+    /// How the trim moves with the climb rate at the start's airspeed and altitude, a central
+    /// difference over level +-1 m/s (`None` if a trim fails): the plant gains of the
+    /// autothrottle's total-energy feed-forward.
+    pub fn climb_trim(&self) -> Option<ClimbTrim> {
+        let (v, h) = (self.x0[idx::AIRSPEED], self.x0[idx::ALTITUDE]);
+        let t = |rate: f64| {
+            let spec = TrimSpec {
+                vertical: VerticalPath::ClimbRate(rate),
+                ..TrimSpec::level(v, h)
+            };
+            trim(&self.aircraft, &spec).ok().map(|t| t.controls)
+        };
+        let (up, down) = (t(1.0)?, t(-1.0)?);
+        Some(ClimbTrim {
+            manifold_inhg_per_mps: (up[cidx::MANIFOLD_PRESSURE] - down[cidx::MANIFOLD_PRESSURE])
+                / 2.0,
+            elevator_rad_per_mps: (up[cidx::ELEVATOR] - down[cidx::ELEVATOR]) / 2.0,
+        })
     }
 
     /// Flies the scenario with `autopilot` in `wind` with optional ILS beam noise.

@@ -6,7 +6,7 @@
 //! of the drag curve, and with the throttle fixed the speed diverges (real roots +0.031 and
 //! +0.010 1/s, the same with every gain set: the path is flown by the elevator; last test).
 //! Then the flight criteria the set
-//! meets (PAH at 45..50 m/s, RAH and heading at 45..55 m/s, the ILS law in a crosswind, the
+//! meets (PAH at 40..55 m/s, RAH and heading at 45..55 m/s, the ILS law in a crosswind, the
 //! speed protection); the failures are in the record.
 
 use atmosphere_turbulence::WindProfile;
@@ -67,17 +67,30 @@ fn the_envelope_set_has_6_db_and_45_deg_at_every_actuator_over_35_to_55_mps() {
 }
 
 #[test]
-fn the_envelope_set_settles_a_pah_step_within_10_s_at_45_and_50_mps() {
-    // PAH 5 deg at fixed power: overshoot <= 15 %, 2 % settling <= 10 s. The speed decays by
-    // some 8 m/s and the elevator trim with it; PAH's own integral gain (`ki_1_attitude`,
-    // 1.2 / 1.29 1/s against the path modes' 0.5) and 3/4 of the trim slope fed forward follow
-    // it (measured at 600 m: 7.7 / 7.2 % and 8.1 / 8.3 s; with the former set 14.6 s at
-    // 45 m/s, 1500 m). Not met at 55 m/s (11.3..13.8 s) nor at 35..40 m/s (design record).
+fn the_envelope_set_settles_a_pah_step_within_10_s_from_40_to_55_mps() {
+    // PAH 5 deg: overshoot <= 15 %, 2 % settling <= 10 s. The set flies PAH from 37 m/s up
+    // with the autothrottle and its total-energy feed-forward (`[speed]
+    // pitch_hold_autothrottle`, `k_climb_power`; design record step 19): the pitch step's
+    // climb moves the lever and the elevator by their trimmed changes at once, so the speed
+    // and the elevator trim need not be chased. At fixed power (FDC's throttle, the same set
+    // with the key off) the speed decays by 7 to 11 m/s and the step settles in 16.4 s at
+    // 40 m/s and 12.2 s at 55 m/s (1500 m); measured with the set 7.6 and 9.6 s.
     let g = envelope();
+    assert!(g.speed.pitch_hold_autothrottle);
+    let mut fixed_set = g.clone();
+    fixed_set.speed.pitch_hold_autothrottle = false;
+    for v in [40.0, 55.0] {
+        let fixed = attitude_step(&fixed_set, AttitudeLoop::Pah, v, 1500.0, 5.0).unwrap();
+        let p = attitude_step(&g, AttitudeLoop::Pah, v, 1500.0, 5.0).unwrap();
+        eprintln!("PAH {v} m/s, fixed throttle: {fixed:?}");
+        assert!(fixed.settling_time_s > 10.0, "{v}: {fixed:?}");
+        let met = p.overshoot_pct <= 15.0 && p.settling_time_s <= 10.0;
+        check(&format!("PAH {v} m/s, the set's autothrottle"), met, &p);
+    }
     for v in [45.0, 50.0] {
         let p = attitude_step(&g, AttitudeLoop::Pah, v, 600.0, 5.0).unwrap();
         let met = p.overshoot_pct <= 15.0 && p.settling_time_s <= 10.0;
-        check(&format!("PAH {v} m/s"), met, &p);
+        check(&format!("PAH {v} m/s, 600 m"), met, &p);
     }
 }
 
