@@ -231,7 +231,8 @@ pub const STEP_TIME_S: f64 = 2.0;
 pub const STEP_DURATION_S: f64 = 40.0;
 
 /// A step of `step_deg` in pitch (PAH) or bank (RAH) at `airspeed_mps`, `altitude_m`, PAH + RAH
-/// engaged, fixed throttle, calm air.
+/// engaged, calm air, the throttle as the gain set flies PAH (fixed, or the autothrottle with
+/// `pitch_hold_autothrottle`).
 pub fn attitude_step(
     gains: &GainSet,
     attitude: AttitudeLoop,

@@ -273,3 +273,33 @@ fn the_rah_step_at_35_mps_settles_within_10_s_inside_2_deg_of_sideslip() {
     let met = r.overshoot_pct <= 15.0 && r.settling_time_s <= 10.0 && r.sideslip_max_deg <= 2.0;
     check("RAH 35 m/s, 3000 m", met, &r);
 }
+
+#[test]
+fn the_total_energy_feed_forward_buys_the_power_of_the_commanded_climb() {
+    // The feed-forward's plant gain is the trimmed manifold-pressure change per climb rate
+    // (`Scenario::climb_trim`). Energy balance: a steady climb at the same airspeed needs
+    // W dHdot more propulsive power, so the engine's shaft-power change per m/s of climb,
+    // dP/dp_z (the engine model, linear in p_z) times that slope, is W / eta with a
+    // propeller efficiency eta of a fixed-pitch-like climb propeller, 0.5..0.9 (McCormick,
+    // Aerodynamics, Aeronautics and Flight Mechanics, ch. 6). The elevator slope is the
+    // power's pitching moment: small, nose up (negative, FDC's signs).
+    for (v, h) in [(40.0, 300.0), (45.0, 1500.0), (55.0, 3000.0)] {
+        let s = Scenario::level(v, h, 0.0).unwrap();
+        let c = s.climb_trim().unwrap();
+        let n = s.u0[beaver_model::cidx::ENGINE_SPEED];
+        let pz = s.u0[beaver_model::cidx::MANIFOLD_PRESSURE];
+        let rho = s.aircraft.atmosphere().at(h).unwrap().density_kgpm3;
+        let model = s.aircraft.model();
+        let dp_kw = model.engine_power_kw(n, pz + c.manifold_inhg_per_mps, rho)
+            - model.engine_power_kw(n, pz, rho);
+        let weight_n = s.aircraft.data().mass.mass_kg * autopilot::G_MPS2;
+        let eta = weight_n * 1e-3 / dp_kw;
+        eprintln!("{v} m/s {h} m: {c:?}, dP {dp_kw:.1} kW per m/s, eta {eta:.2}");
+        assert!((0.5..0.9).contains(&eta), "{v} {h}: eta {eta}");
+        let de_deg = c.elevator_rad_per_mps.to_degrees();
+        assert!(
+            (-0.5..0.0).contains(&de_deg),
+            "{v} {h}: {de_deg} deg per m/s"
+        );
+    }
+}
