@@ -53,7 +53,8 @@ fn metrics(dir: &Path) -> serde_json::Value {
 /// The baseline set at 35 m/s and 300 m: `studies/gains/README.md` (issue 11's measurements)
 /// has its PAH step settle in about 30 s against 10 s, and the design tool its heading select
 /// bank past 25 deg; the envelope set at 45 m/s and 300 m clears every criterion there
-/// (section 7's tables: PAH 8.1 s, RAH 3.4 s / 1.28 deg, ALH 0.38 m, calm LOC 0.7 uA).
+/// (section 7's tables: PAH 8.6 s with the total-energy autothrottle of step 19, RAH 3.4 s /
+/// 1.28 deg, ALH 0.38 m, calm LOC 0.7 uA).
 #[test]
 fn a_failing_point_is_reported_failing_and_a_cleared_point_cleared() {
     let defs = study_dir("fail", &small("[35.0]", "[300.0]", "baseline"));
@@ -75,9 +76,9 @@ fn a_failing_point_is_reported_failing_and_a_cleared_point_cleared() {
     let m = metrics(&out);
     assert_eq!(m["points_cleared"], 1.0, "{m}");
     let settling = m["grid_worst_pah_settling_margin_s"].as_f64().unwrap();
-    // 10 s less the design record's 8.1 s, to its one decimal.
+    // 10 s less the design record's 8.6 s (step 19), to its one decimal.
     assert!(
-        (settling - 1.9).abs() < 0.1,
+        (settling - 1.4).abs() < 0.1,
         "PAH settling margin {settling} s"
     );
 }
