@@ -107,7 +107,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
-use shape::{Mat, PsdFactor, Shape, Vec5, cholesky_psd};
+use shape::{Mat, N, PsdFactor, Shape, Vec5, cholesky_psd};
 use std::f64::consts::PI;
 use std::fmt;
 use std::str::FromStr;
@@ -579,14 +579,34 @@ impl AxisFilter {
             self.normals[k] = StandardNormal.sample(&mut self.rng);
         }
         let old = self.x;
-        let mut new = self.lq.apply(&self.normals, n);
-        for i in 0..n {
-            for j in 0..n {
-                new[i] += self.phi[(i, j)] * old[j];
-            }
-        }
-        self.x = new;
+        self.x = match n {
+            1 => self.update::<1>(&old),
+            2 => self.update::<2>(&old),
+            3 => self.update::<3>(&old),
+            4 => self.update::<4>(&old),
+            _ => self.update::<N>(&old),
+        };
         old
+    }
+
+    /// `L n + Phi x` over the first `M` = n states, each row summed in the order
+    /// `sum_k L_ik n_k + sum_j Phi_ij x_j`; the factor's columns beyond its rank are zero,
+    /// so summing them adds nothing. Written for each order M, whose fixed loop bounds let
+    /// the compiler unroll it (the gust step runs once per sample of every flight).
+    #[inline]
+    fn update<const M: usize>(&self, old: &Vec5) -> Vec5 {
+        let mut new = Vec5::zeros();
+        for i in 0..M {
+            let mut s = 0.0;
+            for k in 0..M {
+                s += self.lq.g[(i, k)] * self.normals[k];
+            }
+            for j in 0..M {
+                s += self.phi[(i, j)] * old[j];
+            }
+            new[i] = s;
+        }
+        new
     }
 }
 
