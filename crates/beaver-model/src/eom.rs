@@ -19,7 +19,6 @@
 use crate::aero::{AeroInputs, FdcPolynomialModel, ForceMomentModel, ForcesAndMoments};
 use crate::data::AircraftData;
 use crate::inertia::InertiaCoupling;
-use crate::trig::sin_cos;
 use crate::{Controls, ModelError, State, WindInput, idx};
 use atmosphere_turbulence::{AtmosphereModel, AtmosphereState};
 use nalgebra::{Matrix3, Vector3};
@@ -170,8 +169,8 @@ impl<M: ForceMomentModel> Aircraft<M> {
             dynamic_pressure_pa: 0.5 * air.density_kgpm3 * v * v,
             controls: *u,
         });
-        let (sth, cth) = sin_cos(theta);
-        let (sph, cph) = sin_cos(phi);
+        let (sth, cth) = theta.sin_cos();
+        let (sph, cph) = phi.sin_cos();
         let gravity_body_n = Vector3::new(-sth, cth * sph, cth * cph) * (m * air.gravity_mps2);
         let (uw, vw, ww) = (wind[0], wind[1], wind[2]);
         let wind_body_n = -m
@@ -182,8 +181,8 @@ impl<M: ForceMomentModel> Aircraft<M> {
             );
         let total = forces.total();
         let f = total.force_body_n + gravity_body_n + wind_body_n;
-        let (sa, ca) = sin_cos(alpha);
-        let (sb, cb) = sin_cos(beta);
+        let (sa, ca) = alpha.sin_cos();
+        let (sb, cb) = beta.sin_cos();
         let v_dot = (f.x * ca * cb + f.y * sb + f.z * sa * cb) / m;
         let alpha_dot = (-f.x * sa + f.z * ca) / (m * v * cb) - sb / cb * (p * ca + r * sa) + q;
         let beta_dot_star = (-f.x * ca * sb + f.y * cb - f.z * sa * sb) / (m * v) + p * sa - r * ca;
@@ -202,7 +201,8 @@ impl<M: ForceMomentModel> Aircraft<M> {
         let theta_dot = q * cph - r * sph;
         let phi_dot = p + psi_dot * sth;
         let ground = Vector3::new(v * ca * cb + uw, v * sb + vw, v * sa * cb + ww);
-        let earth = rotation_earth_from_body(sin_cos(x[idx::PSI]), (sth, cth), (sph, cph)) * ground;
+        let earth =
+            rotation_earth_from_body(x[idx::PSI].sin_cos(), (sth, cth), (sph, cph)) * ground;
         let mut state_dot = State::zeros();
         state_dot[idx::AIRSPEED] = v_dot;
         state_dot[idx::ALPHA] = alpha_dot;
@@ -231,7 +231,7 @@ impl<M: ForceMomentModel> Aircraft<M> {
 /// psi, theta, phi (3-2-1 sequence): v_earth = earth_from_body * v_body.
 #[inline]
 pub fn earth_from_body(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
-    rotation_earth_from_body(sin_cos(psi), sin_cos(theta), sin_cos(phi))
+    rotation_earth_from_body(psi.sin_cos(), theta.sin_cos(), phi.sin_cos())
 }
 
 /// [`earth_from_body`] from the (sine, cosine) pairs of psi, theta, phi, for callers that

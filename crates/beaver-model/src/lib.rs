@@ -40,7 +40,6 @@ mod inertia;
 pub mod integrate;
 mod outputs;
 mod simulate;
-pub mod trig;
 mod wind;
 
 pub use aero::{AeroInputs, FdcPolynomialModel, ForceMomentModel, ForcesAndMoments, Wrench};

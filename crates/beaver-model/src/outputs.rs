@@ -4,7 +4,6 @@
 
 use crate::aero::ForceMomentModel;
 use crate::eom::{Aircraft, Evaluation};
-use crate::trig::sin_cos;
 use crate::{Controls, ModelError, State, WindInput, idx};
 use atmosphere_turbulence::Airdata;
 
@@ -82,8 +81,8 @@ impl Outputs {
         e: &Evaluation,
     ) -> Self {
         let v = x[idx::AIRSPEED];
-        let (sa, ca) = sin_cos(x[idx::ALPHA]);
-        let (sb, cb) = sin_cos(x[idx::BETA]);
+        let (sa, ca) = x[idx::ALPHA].sin_cos();
+        let (sb, cb) = x[idx::BETA].sin_cos();
         let xd = &e.state_dot;
         let horizontal = xd[idx::XE].hypot(xd[idx::YE]);
         let m = aircraft.data().mass.mass_kg;

@@ -5,7 +5,6 @@
 //! See [`AirMass`] for the equations and the sampling.
 
 use crate::eom::earth_from_body;
-use crate::trig::sin_cos;
 use crate::{ModelError, State, WindInput, idx};
 use atmosphere_turbulence::{GustSample, Turbulence, WindProfile};
 use nalgebra::{Matrix3, Vector3};
@@ -296,8 +295,8 @@ fn mean_wind_rate_body(
     let mut rate = -omega.cross(mean_body);
     if *gradient_per_s != Vector3::zeros() {
         let v = x[idx::AIRSPEED];
-        let (sa, ca) = sin_cos(x[idx::ALPHA]);
-        let (sb, cb) = sin_cos(x[idx::BETA]);
+        let (sa, ca) = x[idx::ALPHA].sin_cos();
+        let (sb, cb) = x[idx::BETA].sin_cos();
         let ground_body = Vector3::new(v * ca * cb, v * sb, v * sa * cb) + wind_body;
         let climb_rate_mps = -(r.row(2) * ground_body)[0];
         rate += r.transpose() * (gradient_per_s * climb_rate_mps);
