@@ -213,6 +213,12 @@ pub struct ClimbTrim {
     pub manifold_inhg_per_mps: f64,
     /// Elevator change per climb-rate change [rad/(m/s)].
     pub elevator_rad_per_mps: f64,
+    /// Aileron change per climb-rate change [rad/(m/s)] (the power's rolling moment).
+    pub aileron_rad_per_mps: f64,
+    /// Rudder change per climb-rate change [rad/(m/s)] (the power's yawing moment).
+    pub rudder_rad_per_mps: f64,
+    /// Sideslip change per climb-rate change, wings level [rad/(m/s)].
+    pub sideslip_rad_per_mps: f64,
 }
 
 /// The laws' outputs at one evaluation.
@@ -350,7 +356,10 @@ impl Autopilot {
             approach_power_inhg: None,
             speed_integral_m: 0.0,
             climb_trim: ClimbTrim::default(),
-            last: LawOutput::default(),
+            last: LawOutput {
+                manifold_cmd_inhg: engagement.manifold_inhg,
+                ..LawOutput::default()
+            },
         }
     }
 
@@ -384,6 +393,27 @@ impl Autopilot {
     pub fn with_climb_trim(mut self, climb_trim: ClimbTrim) -> Self {
         self.climb_trim = climb_trim;
         self
+    }
+
+    /// The power's lateral trim in PAH with the autothrottle: the aileron and rudder
+    /// crossfeeds [rad/inHg] of the manifold-pressure command's change from the engagement's,
+    /// `da_ff = (da/dHdot)_trim / (dp_z/dHdot)_trim dp_z` and `dr_ff = ((dr/dHdot)_trim +
+    /// k_beta (dbeta/dHdot)_trim) / (dp_z/dHdot)_trim dp_z`, so that at the trimmed climb
+    /// of that power (wings level, its sideslip) the laws command the trim's surfaces (the
+    /// rudder net of its aileron crossfeed `dar`). Zero in the other modes, without the
+    /// autothrottle or the climb trim.
+    pub(crate) fn power_lateral_trim(&self, modes: ModeState, g: &Gains) -> (f64, f64) {
+        let c = &self.climb_trim;
+        if modes.symmetric != SymmetricMode::Pah
+            || self.autothrottle_inhg.is_none()
+            || c.manifold_inhg_per_mps <= 0.0
+        {
+            return (0.0, 0.0);
+        }
+        (
+            c.aileron_rad_per_mps / c.manifold_inhg_per_mps,
+            (c.rudder_rad_per_mps + g.k_beta * c.sideslip_rad_per_mps) / c.manifold_inhg_per_mps,
+        )
     }
 
     /// The total-energy feed-forward's plant gains.
@@ -764,9 +794,18 @@ impl Autopilot {
             && e_theta.abs() < lim.pitch_integrator_band_rad;
         // RAH
         let e_phi = out.bank_ref_rad - y.phi_rad;
+        // PAH with the autothrottle: the lateral trim change of the power the lever is
+        // commanded to (its rolling and yawing moments).
+        let (da_per_inhg, dr_per_inhg) = self.power_lateral_trim(modes, g);
+        let dpz = match self.autothrottle_inhg {
+            Some(_) => self.last.manifold_cmd_inhg - self.engagement.manifold_inhg,
+            None => 0.0,
+        };
+        let da_ff = da_per_inhg * dpz;
         let da_raw = s0[1]
             + g.k_phi * (e_phi + g.ki_2 * xc[XC_ROLL])
-            + g.k_turn_aileron * (out.bank_ref_rad.sin() - turn0.sin_phi);
+            + g.k_turn_aileron * (out.bank_ref_rad.sin() - turn0.sin_phi)
+            + da_ff;
         let a = lim.aileron_authority_rad;
         let (da, da_clip) = clip(da_raw, s0[1] - a, s0[1] + a);
         out.xc_dot[XC_ROLL] = e_phi;
@@ -776,7 +815,9 @@ impl Autopilot {
             + g.dar * (da - s0[1])
             + g.k_r * g.drr * (y.r_radps - turn.r_tc_radps)
             + g.k_turn_rudder * (turn.r_tc_radps - turn0.r_tc_radps)
-            - g.k_beta * (y.beta_rad - self.engagement.measurements.beta_rad);
+            - g.k_beta * (y.beta_rad - self.engagement.measurements.beta_rad)
+            + dr_per_inhg * dpz
+            - g.dar * da_ff;
         let a = lim.rudder_authority_rad;
         let (dr, _) = clip(dr_raw, s0[2] - a, s0[2] + a);
         out.commands_rad = [de, da, dr];

@@ -284,6 +284,45 @@ pub fn attitude_step(
     })
 }
 
+/// The steady climb a PAH pitch step of `step_rad` asks for at `airspeed_mps` and
+/// `altitude_m`: the level start (flaps up, as [`attitude_step`] flies it) and the trim at the
+/// same airspeed with the pitch attitude `theta_0 + step_rad`, wings level, its flight-path
+/// angle found by fixed-point iteration on `gamma += theta_0 + step - theta(gamma)` (the
+/// angle of attack changes little with gamma, so it converges in a few trims to 1e-9 rad).
+/// Whether the step can settle at all is the climb trim against the engine's manifold
+/// pressure and the autopilot's authority about the level trim (design record step 22).
+pub fn pitch_step_trim(
+    airspeed_mps: f64,
+    altitude_m: f64,
+    step_rad: f64,
+) -> Result<(Scenario, trim_lin::Trim), AutopilotError> {
+    let s = Scenario::level(airspeed_mps, altitude_m, 0.0)?;
+    let target = s.x0[idx::THETA] + step_rad;
+    let mut gamma = step_rad;
+    for _ in 0..30 {
+        let spec = TrimSpec {
+            vertical: VerticalPath::FlightPathAngle(gamma),
+            ..TrimSpec::level(airspeed_mps, altitude_m)
+        };
+        let t = trim(&s.aircraft, &spec).map_err(|e| AutopilotError::InvalidSetting {
+            field: "trim",
+            message: format!("climb at theta_0 + {:.2} deg: {e}", step_rad.to_degrees()),
+        })?;
+        let error = target - t.state[idx::THETA];
+        if error.abs() < 1e-9 {
+            return Ok((s, t));
+        }
+        gamma += error;
+    }
+    Err(AutopilotError::InvalidSetting {
+        field: "trim",
+        message: format!(
+            "no climb at theta_0 + {:.2} deg found in 30 trims",
+            step_rad.to_degrees()
+        ),
+    })
+}
+
 /// A heading select's measured response.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeadingResponse {

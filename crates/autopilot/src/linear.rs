@@ -20,6 +20,8 @@
 //! column (small signals: the lever's rate limit and the engine's range are not modelled).
 //! The total-energy feed-forward (`k_climb_power`) acts on the pilot's reference only, so it
 //! enters the reference inputs of [`LoopAnalysis::closed_loop_model`], not the loops.
+//! In PAH the power's lateral trim (`Autopilot::power_lateral_trim`) adds
+//! `k_a,r delta p_z` to the aileron and rudder commands.
 //! The throttle is not a broken loop: the margins stay those of the three surfaces.
 //!
 //! The closed loop is also a [`LinearModel`] ([`LoopAnalysis::closed_loop_model`]) whose
@@ -256,6 +258,14 @@ pub fn analyse_loops(
         }
         for c in 0..N_XC {
             a[(12 + na + r, 12 + na + c)] = jc[(r, c)];
+        }
+    }
+    if let Some((k_v, ki_v)) = throttle {
+        // The power's lateral trim (PAH): aileron and rudder commands of delta p_z.
+        let (da, dr) = autopilot.power_lateral_trim(modes, &g);
+        for (i, k) in [(1, da), (2, dr)] {
+            c_break[i][0] -= k * k_v;
+            c_break[i][n - 1] += k * ki_v;
         }
     }
     for i in 0..3 {

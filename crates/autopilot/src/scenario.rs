@@ -242,13 +242,18 @@ impl Scenario {
                 vertical: VerticalPath::ClimbRate(rate),
                 ..TrimSpec::level(v, h)
             };
-            trim(&self.aircraft, &spec).ok().map(|t| t.controls)
+            trim(&self.aircraft, &spec).ok()
         };
         let (up, down) = (t(1.0)?, t(-1.0)?);
+        let sideslip_rad_per_mps = (up.state[idx::BETA] - down.state[idx::BETA]) / 2.0;
+        let (up, down) = (up.controls, down.controls);
         Some(ClimbTrim {
             manifold_inhg_per_mps: (up[cidx::MANIFOLD_PRESSURE] - down[cidx::MANIFOLD_PRESSURE])
                 / 2.0,
             elevator_rad_per_mps: (up[cidx::ELEVATOR] - down[cidx::ELEVATOR]) / 2.0,
+            aileron_rad_per_mps: (up[cidx::AILERON] - down[cidx::AILERON]) / 2.0,
+            rudder_rad_per_mps: (up[cidx::RUDDER] - down[cidx::RUDDER]) / 2.0,
+            sideslip_rad_per_mps,
         })
     }
 

@@ -303,3 +303,41 @@ fn the_total_energy_feed_forward_buys_the_power_of_the_commanded_climb() {
         );
     }
 }
+
+#[test]
+fn the_pah_step_at_the_lowest_speeds_is_limited_by_the_rudder_the_climbs_power_needs() {
+    // Design record step 22. The 5 deg step asks for the steady climb at the same airspeed
+    // with theta_0 + 5 deg (`pitch_step_trim`). At 35 m/s its manifold pressure and elevator
+    // are inside the engine (36.5 inHg) and the elevator authority (15 deg about the level
+    // trim), but its power's yawing moment needs the rudder 13 to 16.5 deg from the level
+    // trim: at 3000 m more than the set's 15 deg rudder authority, so no gain settles the
+    // step there; at 300 m it is inside, and the set settles it (measured 7.7 s; 16.0 s at
+    // fixed throttle before step 22, whose power crossfeed to the rudder and the aileron
+    // made it possible).
+    let g = envelope();
+    let authority = g.limits.rudder_authority_rad;
+    let mut rudder_deg = [0.0; 2];
+    for (k, h) in [300.0, 3000.0].into_iter().enumerate() {
+        let (s, climb) = autopilot::envelope::pitch_step_trim(35.0, h, 5f64.to_radians()).unwrap();
+        let d = climb.controls - s.u0;
+        let pz = climb.controls[beaver_model::cidx::MANIFOLD_PRESSURE];
+        eprintln!(
+            "35 m/s {h} m: climb {:.2} deg, {pz:.2} inHg, d de {:.2}, d dr {:.2} deg",
+            climb.flight_path_angle_rad.to_degrees(),
+            d[0].to_degrees(),
+            d[2].to_degrees()
+        );
+        assert!(
+            pz < 36.5 && d[0].abs() < g.limits.elevator_authority_rad,
+            "{h}: {climb:?}"
+        );
+        rudder_deg[k] = d[2].abs().to_degrees();
+    }
+    assert!(
+        rudder_deg[0] < authority.to_degrees() && rudder_deg[1] > authority.to_degrees(),
+        "{rudder_deg:?}"
+    );
+    let p = attitude_step(&g, AttitudeLoop::Pah, 35.0, 300.0, 5.0).unwrap();
+    let met = p.overshoot_pct <= 15.0 && p.settling_time_s <= 10.0;
+    check("PAH 35 m/s, 300 m", met, &p);
+}
