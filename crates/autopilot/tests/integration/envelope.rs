@@ -5,9 +5,9 @@
 //! (`[speed] approach_autothrottle`): at 35 and 40 m/s the 3 deg descent is on the back side
 //! of the drag curve, and with the throttle fixed the speed diverges (real roots +0.031 and
 //! +0.010 1/s, the same with every gain set: the path is flown by the elevator; last test).
-//! Then the flight criteria the set
-//! meets (PAH at 40..55 m/s, RAH and heading at 45..55 m/s, the ILS law in a crosswind, the
-//! speed protection); the failures are in the record.
+//! Then the flight criteria the set meets (PAH at 40..55 m/s and at 35 m/s, 300 m, RAH and
+//! heading at 45..55 m/s, the ILS law in a crosswind, the speed protection) and the PAH step's
+//! rudder limit at 35 m/s, 3000 m; the failures are in the record.
 
 use atmosphere_turbulence::WindProfile;
 use autopilot::envelope::{
@@ -68,7 +68,7 @@ fn the_envelope_set_has_6_db_and_45_deg_at_every_actuator_over_35_to_55_mps() {
 
 #[test]
 fn the_envelope_set_settles_a_pah_step_within_10_s_from_40_to_55_mps() {
-    // PAH 5 deg: overshoot <= 15 %, 2 % settling <= 10 s. The set flies PAH from 37 m/s up
+    // PAH 5 deg: overshoot <= 15 %, 2 % settling <= 10 s. The set flies PAH at every speed
     // with the autothrottle and its total-energy feed-forward (`[speed]
     // pitch_hold_autothrottle`, `k_climb_power`; design record step 19): the pitch step's
     // climb moves the lever and the elevator by their trimmed changes at once, so the speed
