@@ -5,9 +5,9 @@
 //! (`[speed] approach_autothrottle`): at 35 and 40 m/s the 3 deg descent is on the back side
 //! of the drag curve, and with the throttle fixed the speed diverges (real roots +0.031 and
 //! +0.010 1/s, the same with every gain set: the path is flown by the elevator; last test).
-//! Then the flight criteria the set
-//! meets (PAH at 40..55 m/s, RAH and heading at 45..55 m/s, the ILS law in a crosswind, the
-//! speed protection); the failures are in the record.
+//! Then the flight criteria the set meets (PAH at 40..55 m/s and at 35 m/s, 300 m, RAH and
+//! heading at 45..55 m/s, the ILS law in a crosswind, the speed protection) and the PAH step's
+//! rudder limit at 35 m/s, 3000 m; the failures are in the record.
 
 use atmosphere_turbulence::WindProfile;
 use autopilot::envelope::{
@@ -68,7 +68,7 @@ fn the_envelope_set_has_6_db_and_45_deg_at_every_actuator_over_35_to_55_mps() {
 
 #[test]
 fn the_envelope_set_settles_a_pah_step_within_10_s_from_40_to_55_mps() {
-    // PAH 5 deg: overshoot <= 15 %, 2 % settling <= 10 s. The set flies PAH from 37 m/s up
+    // PAH 5 deg: overshoot <= 15 %, 2 % settling <= 10 s. The set flies PAH at every speed
     // with the autothrottle and its total-energy feed-forward (`[speed]
     // pitch_hold_autothrottle`, `k_climb_power`; design record step 19): the pitch step's
     // climb moves the lever and the elevator by their trimmed changes at once, so the speed
@@ -302,4 +302,42 @@ fn the_total_energy_feed_forward_buys_the_power_of_the_commanded_climb() {
             "{v} {h}: {de_deg} deg per m/s"
         );
     }
+}
+
+#[test]
+fn the_pah_step_at_the_lowest_speeds_is_limited_by_the_rudder_the_climbs_power_needs() {
+    // Design record step 22. The 5 deg step asks for the steady climb at the same airspeed
+    // with theta_0 + 5 deg (`pitch_step_trim`). At 35 m/s its manifold pressure and elevator
+    // are inside the engine (36.5 inHg) and the elevator authority (15 deg about the level
+    // trim), but its power's yawing moment needs the rudder 13 to 16.5 deg from the level
+    // trim: at 3000 m more than the set's 15 deg rudder authority, so no gain settles the
+    // step there; at 300 m it is inside, and the set settles it (measured 7.7 s; 16.0 s at
+    // fixed throttle before step 22, whose power crossfeed to the rudder and the aileron
+    // made it possible).
+    let g = envelope();
+    let authority = g.limits.rudder_authority_rad;
+    let mut rudder_deg = [0.0; 2];
+    for (k, h) in [300.0, 3000.0].into_iter().enumerate() {
+        let (s, climb) = autopilot::envelope::pitch_step_trim(35.0, h, 5f64.to_radians()).unwrap();
+        let d = climb.controls - s.u0;
+        let pz = climb.controls[beaver_model::cidx::MANIFOLD_PRESSURE];
+        eprintln!(
+            "35 m/s {h} m: climb {:.2} deg, {pz:.2} inHg, d de {:.2}, d dr {:.2} deg",
+            climb.flight_path_angle_rad.to_degrees(),
+            d[0].to_degrees(),
+            d[2].to_degrees()
+        );
+        assert!(
+            pz < 36.5 && d[0].abs() < g.limits.elevator_authority_rad,
+            "{h}: {climb:?}"
+        );
+        rudder_deg[k] = d[2].abs().to_degrees();
+    }
+    assert!(
+        rudder_deg[0] < authority.to_degrees() && rudder_deg[1] > authority.to_degrees(),
+        "{rudder_deg:?}"
+    );
+    let p = attitude_step(&g, AttitudeLoop::Pah, 35.0, 300.0, 5.0).unwrap();
+    let met = p.overshoot_pct <= 15.0 && p.settling_time_s <= 10.0;
+    check("PAH 35 m/s, 300 m", met, &p);
 }
