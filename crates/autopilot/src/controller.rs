@@ -247,6 +247,11 @@ pub struct LawOutput {
     pub climb_rate_demand_mps: f64,
 }
 
+/// The magnitude of the inertial velocity, `|V_g| = sqrt(V_N^2 + V_E^2 + Hdot^2)` [m/s].
+fn ground_speed_mps(y: &Measurements) -> f64 {
+    (y.velocity_north_mps.powi(2) + y.velocity_east_mps.powi(2) + y.climb_rate_mps.powi(2)).sqrt()
+}
+
 /// Wraps an angle to (-pi, pi].
 pub fn wrap_pi(a: f64) -> f64 {
     let w = (a + PI).rem_euclid(2.0 * PI) - PI;
@@ -311,6 +316,9 @@ pub struct Autopilot {
     approach_power_inhg: Option<f64>,
     /// Integral of the autothrottle's airspeed error [m].
     speed_integral_m: f64,
+    /// The gust filter's wind estimate `W_f`, the low-passed `V - |V_g|` [m/s]
+    /// ([`Autopilot::protected_airspeed_mps`]).
+    wind_estimate_mps: f64,
     /// The trimmed manifold-pressure and elevator changes per climb-rate change at the
     /// engagement condition (the total-energy feed-forward's plant gains; zero: none).
     climb_trim: ClimbTrim,
@@ -349,6 +357,7 @@ impl Autopilot {
             autothrottle_inhg: None,
             approach_power_inhg: None,
             speed_integral_m: 0.0,
+            wind_estimate_mps: m.airspeed_mps - ground_speed_mps(&m),
             climb_trim: ClimbTrim::default(),
             last: LawOutput::default(),
         }
@@ -408,6 +417,19 @@ impl Autopilot {
             .speed
             .protection_speed_mps
             .min(self.engagement.measurements.airspeed_mps - 0.5)
+    }
+
+    /// The airspeed the autothrottle and the low-speed protection act on [m/s]: the raw
+    /// airspeed, or with the gain set's `speed_filter_s` > 0 the gust-filtered one, the
+    /// ground speed plus the filter's low-passed wind, `V_f = |V_g| + W_f` (its dynamics
+    /// `V_f' = a_inertial + (V - V_f) / tau`: inertial speed changes pass at once, the gusts
+    /// only above tau).
+    pub fn protected_airspeed_mps(&self, y: &Measurements) -> f64 {
+        if self.gains.speed.speed_filter_s > 0.0 {
+            ground_speed_mps(y) + self.wind_estimate_mps
+        } else {
+            y.airspeed_mps
+        }
     }
 
     /// Sample period T [s].
@@ -606,10 +628,18 @@ impl Autopilot {
                 let (lo, hi) = self.pitch_limits();
                 // Low-speed protection: the pitch ceiling overrides the vertical mode.
                 let ceiling = theta0
-                    + self.gains.speed.k_theta_v * (y.airspeed_mps - self.protection_floor_mps());
+                    + self.gains.speed.k_theta_v
+                        * (self.protected_airspeed_mps(y) - self.protection_floor_mps());
                 out.low_speed_protection = raw > ceiling && ceiling < hi;
                 let hi = hi.min(ceiling).max(lo);
                 let (t, clipped) = clip(raw, lo, hi);
+                if out.low_speed_protection {
+                    // Total energy: the climb the ceiling denies the path, asked of the
+                    // throttle instead.
+                    out.climb_rate_demand_mps += self.gains.speed.k_protection_power
+                        * (raw - t).max(0.0)
+                        / g.k_hdot.abs().max(1e-12);
+                }
                 out.xc_dot[XC_CLIMB] = e;
                 out.integrate[XC_CLIMB] = may_integrate(clipped, raw, t, g.k_hdot * g.ki_hdot, e);
                 t
@@ -865,7 +895,7 @@ impl Autopilot {
         }
         self.clamp_integrators(&g);
         if let Some((lo, hi)) = self.autothrottle_inhg {
-            let e = self.engagement.measurements.airspeed_mps - y.airspeed_mps;
+            let e = self.engagement.measurements.airspeed_mps - self.protected_airspeed_mps(y);
             let trim = match self.approach_power_inhg {
                 Some(p) if modes.symmetric == SymmetricMode::GsCoupled => p,
                 _ => self.engagement.manifold_inhg,
@@ -881,6 +911,12 @@ impl Autopilot {
                 self.speed_integral_m += t_s * e;
             }
             out.manifold_cmd_inhg = c;
+        }
+        let tau = self.gains.speed.speed_filter_s;
+        if tau > 0.0 {
+            // Exact discretisation of the first-order lag (stable for any tau).
+            let w = y.airspeed_mps - ground_speed_mps(y);
+            self.wind_estimate_mps += (1.0 - (-t_s / tau).exp()) * (w - self.wind_estimate_mps);
         }
         self.last = out;
         let now = out.commands_rad;

@@ -499,7 +499,8 @@ pub fn climb_beyond_power(
         protection_s: 0.0,
         manifold_max_inhg: 0.0,
     };
-    // The flag of each sample is not recorded; a pitch reference on the ceiling is.
+    // The flag of each sample is not recorded; a pitch reference on the ceiling is (in this
+    // calm air the gust-filtered airspeed of `speed_filter_s` is the airspeed itself).
     let floor = ap.protection_floor_mps();
     let theta0 = s.x0[idx::THETA];
     for x in &r.samples {

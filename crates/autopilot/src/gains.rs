@@ -153,6 +153,11 @@ pub struct TrackGains {
 /// the engine's limits, and the low-speed protection of the path modes, a pitch ceiling
 /// `theta_max = theta_0 + k_theta_v (V - V_floor)`, `V_floor = min(protection_speed, V_0 -
 /// 0.5 m/s)`, that overrides the vertical mode's pitch reference when the speed decays.
+/// With `speed_filter_s` = tau > 0 both act on a gust-filtered airspeed instead of the raw
+/// one: the complementary filter `V_f = |V_g| + W_f`, `W_f' = (V - |V_g| - W_f) / tau`, the
+/// inertial ground speed plus the low-passed wind along the air path, which equals
+/// `V_f' = a_inertial + (V - V_f) / tau` (the gust-filtered speed of an airliner's
+/// autothrottle; design record section 7, step 21).
 /// `approach_autothrottle` says how the set flies an ILS approach: with the autothrottle
 /// holding the speed (engaged with GS armed or coupled; its trim on the glide path is the
 /// approach power), or, when false, with the pilot's throttle (FDC's published autopilot);
@@ -178,6 +183,14 @@ pub struct SpeedGains {
     pub protection_speed_mps: f64,
     /// Slope of the protection's pitch ceiling [rad/(m/s)].
     pub k_theta_v: f64,
+    /// Time constant of the gust filter of the airspeed the autothrottle and the protection
+    /// act on [s] (0: the raw airspeed, FDC's measurement).
+    pub speed_filter_s: f64,
+    /// Fraction of the climb rate the protection's ceiling denies the vertical mode,
+    /// `(theta_raw - theta_max) / k_hdot`, added to the total-energy feed-forward's climb-rate
+    /// demand (0: none; the lever then moves by `k_climb_power k_protection_power
+    /// (dp_z/dHdot)_trim` per m/s denied).
+    pub k_protection_power: f64,
     /// Whether the ILS approach (GS armed or coupled) is flown with the autothrottle engaged
     /// (the flights and the linear analysis alike, [`crate::Scenario::autopilot`]).
     pub approach_autothrottle: bool,
@@ -438,6 +451,8 @@ impl GainSet {
             k_climb_power: r.schedule("speed", "k_climb_power")?,
             protection_speed_mps: r.positive("speed", "protection_speed_mps")?,
             k_theta_v: r.positive("speed", "k_theta_v")?,
+            speed_filter_s: r.non_negative("speed", "speed_filter_s")?,
+            k_protection_power: r.non_negative("speed", "k_protection_power")?,
             approach_autothrottle: r.flag("speed", "approach_autothrottle")?,
             altitude_hold_autothrottle_below_mps: r
                 .non_negative("speed", "altitude_hold_autothrottle_below_mps")?,

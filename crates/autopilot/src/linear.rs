@@ -18,6 +18,9 @@
 //! its speed hold too: one more state, the airspeed-error integral `x_v' = V_0 - V`, and the
 //! manifold pressure `delta p_z = -k_v delta V + ki_v x_v` into the plant's manifold-pressure
 //! column (small signals: the lever's rate limit and the engine's range are not modelled).
+//! In this still air the gust-filtered airspeed (`speed_filter_s`) is the airspeed itself,
+//! `|V_g| = V`, and the protection's ceiling does not bind at the trim, so neither the filter
+//! nor `k_protection_power` enters the loops.
 //! The total-energy feed-forward (`k_climb_power`) acts on the pilot's reference only, so it
 //! enters the reference inputs of [`LoopAnalysis::closed_loop_model`], not the loops.
 //! The throttle is not a broken loop: the margins stay those of the three surfaces.

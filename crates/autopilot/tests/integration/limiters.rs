@@ -536,3 +536,49 @@ fn a_long_descent_at_the_climb_rate_limit_captures_its_altitude() {
     assert!(clipped_s > 10.0, "{clipped_s}");
     assert!(overshoot < 5.0 && end.abs() < 1.5, "{overshoot} {end}");
 }
+
+#[test]
+fn the_gust_filtered_airspeed_passes_inertial_speed_changes_and_lags_the_gusts() {
+    // The envelope set's autothrottle and protection act on V_f = |V_g| + W_f, W_f the
+    // first-order lag (tau = `speed_filter_s`, exact discretisation) of V - |V_g|. Fed a
+    // stuck aircraft: a 3 m/s headwind gust (airspeed up, ground speed unchanged) reaches V_f
+    // as the lag's step response 3 (1 - exp(-t / tau)); an inertial speed change of 1 m/s
+    // (airspeed and ground speed together) reaches it at once. Tolerance 1e-9 m/s: rounding.
+    let g = GainSet::from_toml_str(ENVELOPE_GAINS_TOML, "envelope.toml", "envelope").unwrap();
+    let tau = g.speed.speed_filter_s;
+    assert!(tau > 0.0);
+    let beaver = Aircraft::beaver_fdc();
+    let t = trim(&beaver, &TrimSpec::level(45.0, 1000.0)).unwrap();
+    let e = engagement(&t.state, &t.controls, &NavAids::default());
+    let period = g.sampling.sample_period_s;
+    let mut ap = Autopilot::new(
+        g,
+        e,
+        modes(SymmetricMode::Alh, AsymmetricMode::Hh),
+        None,
+        ReferenceSteps::default(),
+        Courses::default(),
+    );
+    let y0 = e.measurements;
+    assert!((ap.protected_airspeed_mps(&y0) - y0.airspeed_mps).abs() < 1e-9);
+    let gust = Measurements {
+        airspeed_mps: y0.airspeed_mps + 3.0,
+        ..y0
+    };
+    for n in 1..=500 {
+        ap.step(n as f64 * period, &gust);
+        let lag = 3.0 * (1.0 - (-(n as f64) * period / tau).exp());
+        let v_f = ap.protected_airspeed_mps(&gust);
+        assert!((v_f - y0.airspeed_mps - lag).abs() < 1e-9, "{n}: {v_f}");
+    }
+    let before = ap.protected_airspeed_mps(&gust);
+    let scale = 1.0 + 1.0 / y0.airspeed_mps;
+    let faster = Measurements {
+        airspeed_mps: gust.airspeed_mps + 1.0,
+        velocity_north_mps: y0.velocity_north_mps * scale,
+        velocity_east_mps: y0.velocity_east_mps * scale,
+        climb_rate_mps: y0.climb_rate_mps * scale,
+        ..y0
+    };
+    assert!((ap.protected_airspeed_mps(&faster) - before - 1.0).abs() < 1e-9);
+}
