@@ -827,10 +827,9 @@ impl Autopilot {
         // PAH with the autothrottle: the lateral trim change of the power the lever is
         // commanded to (its rolling and yawing moments).
         let (da_per_inhg, dr_per_inhg) = self.power_lateral_trim(modes, g);
-        let dpz = match self.autothrottle_inhg {
-            Some(_) => self.last.manifold_cmd_inhg - self.engagement.manifold_inhg,
-            None => 0.0,
-        };
+        let dpz = self
+            .manifold_command_inhg()
+            .map_or(0.0, |p| p - self.engagement.manifold_inhg);
         let da_ff = da_per_inhg * dpz;
         let da_raw = s0[1]
             + g.k_phi * (e_phi + g.ki_2 * xc[XC_ROLL])
